@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "closed_loop.hpp"
+#include "gains.hpp"
 
 using namespace continuum;
 using agent::eval::ClosedLoop;
@@ -83,22 +84,47 @@ TEST(ClosedLoopSingle, TakeoffHoverSquareLand) {
   EXPECT_LT(f.end_z_m, 0.01);
   ASSERT_GT(f.hover.n, 0u);
   ASSERT_GT(f.mission.n, 0u);
-  // A clean simulation must beat the paper's real flights (4.8 cm hover,
-  // 7.9 cm mean / 22.7 cm max at 0.5 m/s) by a wide margin.
-  EXPECT_LT(f.hover.mean_m(), 0.015);
-  EXPECT_LT(f.mission.mean_m(), 0.04);
-  EXPECT_LT(f.mission.max_m, 0.08);
+  // The default cascade (ArduCopter's) lags in proportion to speed, so still
+  // air leaves most of the paper's speed-row error (7.9 cm mean / 22.7 cm max
+  // at 0.5 m/s) and little of its hover error (4.8 cm, a disturbance).
+  EXPECT_LT(f.hover.mean_m(), 0.025);
+  EXPECT_LT(f.mission.mean_m(), 0.09);
+  EXPECT_LT(f.mission.max_m, 0.18);
+  // The tighter cascade, in the same air, beats the paper's real flights widely.
+  TeamConfig ff = square();
+  ff.control = test::with_feed_forward_gains(ff.control);
+  const Flight t = fly(ff);
+  std::printf("FF gains: hover mean %.2f max %.2f cm; square mean %.2f max %.2f cm\n",
+              100 * t.hover.mean_m(), 100 * t.hover.max_m, 100 * t.mission.mean_m(),
+              100 * t.mission.max_m);
+  EXPECT_TRUE(t.complete);
+  EXPECT_LT(t.hover.mean_m(), 0.015);
+  EXPECT_LT(t.mission.mean_m(), 0.04);
+  EXPECT_LT(t.mission.max_m, 0.08);
 }
 
+// Latency compensation pays once feed-forward has removed the lag; with the
+// default cascade the stale position's lead offsets part of the drag lag, and
+// compensating it costs at speed (docs/simulation.md §6).
 TEST(ClosedLoopSingle, LatencyCompensationTracksTheSquareCloser) {
-  const Flight df = fly(square(EstimatorKind::kDerivativeFilter));
-  const Flight lc = fly(square(EstimatorKind::kLatencyCompensated));
+  auto ff = [](EstimatorKind e) {
+    TeamConfig c = square(e);
+    c.control = test::with_feed_forward_gains(c.control);
+    return c;
+  };
+  const Flight df = fly(ff(EstimatorKind::kDerivativeFilter));
+  const Flight lc = fly(ff(EstimatorKind::kLatencyCompensated));
   std::printf("latency_compensated: square mean %.2f max %.2f cm (derivative_filter %.2f / %.2f)\n",
               100 * lc.mission.mean_m(), 100 * lc.mission.max_m, 100 * df.mission.mean_m(),
               100 * df.mission.max_m);
   EXPECT_TRUE(lc.complete);
   EXPECT_LT(lc.mission.mean_m(), 0.8 * df.mission.mean_m());
   EXPECT_LT(lc.mission.max_m, 0.8 * df.mission.max_m);
+  const Flight df_default = fly(square(EstimatorKind::kDerivativeFilter));
+  const Flight lc_default = fly(square(EstimatorKind::kLatencyCompensated));
+  std::printf("default gains: latency_compensated mean %.2f cm, derivative_filter %.2f cm\n",
+              100 * lc_default.mission.mean_m(), 100 * df_default.mission.mean_m());
+  EXPECT_GT(lc_default.mission.mean_m(), df_default.mission.mean_m());
 }
 
 TEST(ClosedLoopSingle, FailsafeDescendsLevelAndLands) {
@@ -138,7 +164,7 @@ TEST(ClosedLoopSingle, LostMocapSamplesAreCountedAndBridged) {
   cfg.sim.mocap.p_bad_to_good = 0.3;
   const Flight f = fly(cfg);
   EXPECT_TRUE(f.complete);
-  EXPECT_LT(f.mission.max_m, 0.10);
+  EXPECT_LT(f.mission.max_m, 0.18);  // the clean flight's bound: bridged, not flown blind
   ClosedLoop cl(cfg);
   agent::FlightStack& s = cl.stack(1);
   cl.run_until(10.0);

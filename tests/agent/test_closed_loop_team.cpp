@@ -7,6 +7,7 @@
 #include <map>
 
 #include "closed_loop.hpp"
+#include "gains.hpp"
 
 using namespace continuum;
 using agent::eval::ClosedLoop;
@@ -29,8 +30,12 @@ void take_off_and_sync(ClosedLoop& cl, double t0_s) {
 
 }  // namespace
 
+// With the tighter cascade the local law itself is what is measured: with
+// ArduCopter's lagging defaults the followers' global deviation compounds past
+// delta even in still air (the paper's local-communication finding).
 TEST(ClosedLoopTeam, LocalFollowersFlyTheDeformation) {
-  const TeamConfig cfg = five_local();
+  TeamConfig cfg = five_local();
+  cfg.control = test::with_feed_forward_gains(cfg.control);
   ClosedLoop cl(cfg);
   cl.run_until(0.5);
   const double t0 = 8.0;

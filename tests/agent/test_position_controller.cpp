@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <cstdio>
+#include <tuple>
 
 #include "continuum/agent/position_controller.hpp"
+#include "gains.hpp"
 
 using continuum::ControlParams;
 using continuum::Quat;
@@ -37,8 +39,7 @@ struct StepResult {
   double final_error_m = 0.0;
 };
 
-StepResult step_response(double step_m, double duration_s) {
-  const ControlParams p;
+StepResult step_response(double step_m, double duration_s, const ControlParams& p) {
   PositionController c(p.position, p.velocity, kVehicle);
   PointMass m;
   PositionSetpoint sp;
@@ -59,9 +60,9 @@ StepResult step_response(double step_m, double duration_s) {
 }  // namespace
 
 TEST(PositionController, SmallStepSettlesWithBoundedOvershoot) {
-  const StepResult r = step_response(0.2, 8.0);
-  std::printf("0.2 m step: overshoot %.1f %%, 2 %% settling %.2f s\n", 100 * (r.peak_m / 0.2 - 1),
-              r.settle_s);
+  const StepResult r = step_response(0.2, 8.0, continuum::test::with_feed_forward_gains({}));
+  std::printf("FF gains, 0.2 m step: overshoot %.1f %%, 2 %% settling %.2f s\n",
+              100 * (r.peak_m / 0.2 - 1), r.settle_s);
   EXPECT_LT(r.peak_m, 0.2 * 1.10);
   EXPECT_GT(r.settle_s, 0.0);
   EXPECT_LT(r.settle_s, 4.0);
@@ -69,10 +70,11 @@ TEST(PositionController, SmallStepSettlesWithBoundedOvershoot) {
 }
 
 TEST(PositionController, LargeStepIsSpeedLimitedAndSettles) {
-  const ControlParams p;
-  const StepResult r = step_response(4.0, 10.0);
-  std::printf("4 m step: overshoot %.1f %%, 2 %% settling %.2f s, error after 10 s %.1f mm\n",
-              100 * (r.peak_m / 4.0 - 1), r.settle_s, 1000 * r.final_error_m);
+  const ControlParams p = continuum::test::with_feed_forward_gains({});
+  const StepResult r = step_response(4.0, 10.0, p);
+  std::printf(
+      "FF gains, 4 m step: overshoot %.1f %%, 2 %% settling %.2f s, error after 10 s %.1f mm\n",
+      100 * (r.peak_m / 4.0 - 1), r.settle_s, 1000 * r.final_error_m);
   EXPECT_LT(r.peak_m, 4.0 * 1.02);
   EXPECT_GT(r.settle_s, 4.0 / p.position.max_speed_xy_m_s);  // cannot beat the speed limit
   EXPECT_LT(r.settle_s, 4.0);
@@ -80,20 +82,41 @@ TEST(PositionController, LargeStepIsSpeedLimitedAndSettles) {
   EXPECT_LT(r.final_error_m, 0.02);
 }
 
-TEST(PositionController, FeedForwardTracksAConstantVelocity) {
+// The defaults carry no drag compensation: the velocity integrator takes up
+// the drag during the transit and gives it back as overshoot, as ArduCopter's
+// stock cascade does. Bounded, and it settles.
+TEST(PositionController, DefaultGainsStepOvershootsModeratelyAndSettles) {
   const ControlParams p;
-  PositionController c(p.position, p.velocity, kVehicle);
-  PointMass m;
-  const Vec3 v(0.5, -0.3, 0.2);
-  m.v = v;
-  for (int k = 0; k < 4000; ++k) {
-    PositionSetpoint sp;
-    sp.position_m = v * (k * kDt);
-    sp.velocity_m_s = v;
-    m.step(c.update(sp, m.r, m.v, kDt));
+  for (double step_m : {0.2, 4.0}) {
+    const StepResult r = step_response(step_m, 12.0, p);
+    std::printf("default gains, %.1f m step: overshoot %.1f %%, 2 %% settling %.2f s\n", step_m,
+                100 * (r.peak_m / step_m - 1), r.settle_s);
+    EXPECT_GT(r.peak_m, step_m) << step_m;  // the integrator's overshoot is real
+    EXPECT_LT(r.peak_m, step_m * 1.15) << step_m;
+    EXPECT_GT(r.settle_s, 0.0) << step_m;
+    EXPECT_LT(r.settle_s, 7.0) << step_m;
+    EXPECT_LT(r.final_error_m, 0.02 * step_m) << step_m;
   }
-  // Drag compensation and the integrator leave no steady lag.
-  EXPECT_LT((m.r - v * (4000 * kDt)).norm(), 2e-3);
+}
+
+TEST(PositionController, FeedForwardTracksAConstantVelocity) {
+  // Drag compensation and the integrator leave no steady lag within 10 s; the
+  // integrator alone (the defaults) takes longer.
+  for (const auto& [name, p, ticks] :
+       {std::tuple{"FF", continuum::test::with_feed_forward_gains({}), 4000},
+        std::tuple{"default", ControlParams{}, 12000}}) {
+    PositionController c(p.position, p.velocity, kVehicle);
+    PointMass m;
+    const Vec3 v(0.5, -0.3, 0.2);
+    m.v = v;
+    for (int k = 0; k < ticks; ++k) {
+      PositionSetpoint sp;
+      sp.position_m = v * (k * kDt);
+      sp.velocity_m_s = v;
+      m.step(c.update(sp, m.r, m.v, kDt));
+    }
+    EXPECT_LT((m.r - v * (ticks * kDt)).norm(), 2e-3) << name;
+  }
 }
 
 TEST(PositionController, IntegratorBoundedUnderAHeldError) {
@@ -108,7 +131,9 @@ TEST(PositionController, IntegratorBoundedUnderAHeldError) {
 }
 
 TEST(PositionController, NoWindupWhileSaturated) {
-  const ControlParams p;
+  ControlParams p;
+  // Below kp_xy * max_speed_xy (4 m/s^2), so the velocity error alone pins the output.
+  p.velocity.max_accel_xy_m_s2 = 3.0;
   PositionController c(p.position, p.velocity, kVehicle);
   PositionSetpoint sp;
   sp.position_m = Vec3(50.0, 0.0, 0.0);  // the command is pinned at its limit

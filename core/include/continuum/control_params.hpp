@@ -19,7 +19,7 @@ const char* to_string(EstimatorKind k);
 /// setpoint, sqrt(2 accel (|error| - accel / (2 kp^2))) beyond accel / kp^2, so
 /// a large error asks for a deceleration the vehicle can follow.
 struct PositionGains {
-  double kp_xy_1_s = 1.2;         ///< key kp_xy (1/s)
+  double kp_xy_1_s = 1.0;         ///< key kp_xy (1/s)
   double kp_z_1_s = 1.5;          ///< key kp_z (1/s)
   double accel_xy_m_s2 = 2.0;     ///< key accel_xy (m/s^2)
   double accel_z_m_s2 = 2.0;      ///< key accel_z (m/s^2)
@@ -29,9 +29,9 @@ struct PositionGains {
 
 /// Velocity loop (`control.velocity`): acceleration command from the velocity error.
 struct VelocityGains {
-  double kp_xy_1_s = 3.0;            ///< key kp_xy (1/s)
+  double kp_xy_1_s = 2.0;            ///< key kp_xy (1/s)
   double ki_xy_1_s2 = 1.0;           ///< key ki_xy (1/s^2)
-  double kd_xy = 0.0;                ///< key kd_xy (dimensionless: m/s^2 per m/s^2)
+  double kd_xy = 0.5;                ///< key kd_xy (dimensionless: m/s^2 per m/s^2)
   double kp_z_1_s = 4.0;             ///< key kp_z (1/s)
   double ki_z_1_s2 = 2.0;            ///< key ki_z (1/s^2)
   double kd_z = 0.0;                 ///< key kd_z (dimensionless)
@@ -41,7 +41,7 @@ struct VelocityGains {
   double max_accel_up_m_s2 = 5.0;    ///< key max_accel_up (m/s^2)
   double max_accel_down_m_s2 = 4.0;  ///< key max_accel_down (m/s^2), below g so thrust stays > 0
   double max_tilt_rad = 0.6;         ///< key max_tilt (rad), bound on the thrust vector's tilt
-  bool drag_compensation = true;     ///< key drag_compensation: add the nominal drag to the command
+  bool drag_compensation = false;    ///< key drag_compensation: add the nominal drag to the command
 };
 
 /// Attitude loop (`control.attitude`): body-rate command from the quaternion error.
