@@ -38,6 +38,8 @@ demo: build
 	@echo "make demo: figures in out/demo/ (constraints.png, paths.png), log out/demo/flight.csv"
 
 bench: build
+	$(BUILD)/bin/bench_sim_step --benchmark_format=json
+	$(BUILD)/bin/bench_monitor_sample --benchmark_format=json
 	$(BUILD)/bin/bench_rtf
 	$(BUILD)/bin/paper_table1
 

@@ -158,10 +158,11 @@ bool SimNode::run(const std::atomic<bool>& stop) {
         if (v.answered_tick != k) ++stats_.late_commands;
     } else {
       // Lockstep: wait for every vehicle; re-send the frame now and then in
-      // case a volatile reader matched just after the first write.
+      // case a volatile reader matched just after the first write or a
+      // best-effort sample was lost (a re-send costs one duplicate answer).
       const auto give_up = Clock::now() + std::chrono::duration<double>(opt_.lockstep_timeout_s);
       while (answers_ < vehicles_.size() && !stop.load()) {
-        if (cv_.wait_for(lock, std::chrono::milliseconds(500)) == std::cv_status::timeout) {
+        if (cv_.wait_for(lock, std::chrono::milliseconds(100)) == std::cv_status::timeout) {
           if (Clock::now() > give_up) break;
           lock.unlock();
           publish_sensors();

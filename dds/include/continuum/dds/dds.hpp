@@ -34,7 +34,8 @@ class DdsError : public std::runtime_error {
 /// QoS presets. Fast DDS 2.9 defaults (reader BEST_EFFORT/VOLATILE, KEEP_LAST 1,
 /// 100 ms blocking writes) are wrong for lockstep, so every endpoint picks one.
 enum class Qos {
-  /// Lockstep exchange (sensors, motor commands): reliable, volatile, keep last 8.
+  /// Lockstep exchange (sensors, motor commands): best effort, volatile, keep last 8;
+  /// the lockstep protocol re-sends what is lost (docs/topics.md).
   kStream,
   /// Samples nobody may miss (ground truth and states for the monitor and logs):
   /// reliable, keep all; a slow reader applies back-pressure instead of losing data.
