@@ -3,22 +3,34 @@ BUILD ?= build
 JOBS ?= $(shell nproc)
 CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=RelWithDebInfo
 
-# Debian 12 packages; nothing is downloaded from anywhere else.
-DEB_PACKAGES := cmake g++ make pkg-config libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools \
+# Debian 12 packages; nothing is downloaded from anywhere else. The build
+# needs BUILD_DEB_PACKAGES (docker/Dockerfile installs only these, with
+# `make deps-build`); plots, the compose-file tests (docker-compose config) and
+# the network-namespace tests (ip netns) need the rest.
+BUILD_DEB_PACKAGES := cmake g++ make pkg-config libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools \
   libeigen3-dev libyaml-cpp-dev libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev \
-  libbenchmark-dev python3 python3-matplotlib python3-numpy
+  libbenchmark-dev
+DEB_PACKAGES := $(BUILD_DEB_PACKAGES) python3 python3-matplotlib python3-numpy docker-compose iproute2
 
-.PHONY: all deps build test demo bench format clean
+.PHONY: all deps deps-build build test demo bench format clean
 
 all: build
 
-deps:
-	@missing=$$(for p in $(DEB_PACKAGES); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; done); \
+# $(call install_missing,PACKAGES): apt-get install those not installed yet.
+define install_missing
+	@missing=$$(for p in $(1); do dpkg-query -W -f='$${Status}\n' $$p 2>/dev/null | grep -q '^install ok installed' || echo $$p; done); \
 	if [ -n "$$missing" ]; then \
 	  echo "make deps: installing:" $$missing; \
 	  if [ "$$(id -u)" -ne 0 ]; then SUDO=sudo; else SUDO=; fi; \
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
 	else echo "make deps: all Debian packages present"; fi
+endef
+
+deps:
+	$(call install_missing,$(DEB_PACKAGES))
+
+deps-build:
+	$(call install_missing,$(BUILD_DEB_PACKAGES))
 
 $(BUILD)/CMakeCache.txt:
 	cmake -S . -B $(BUILD) $(CMAKE_FLAGS)
@@ -40,6 +52,7 @@ demo: build
 bench: build
 	$(BUILD)/bin/bench_rtf
 	$(BUILD)/bin/paper_table1
+	$(BUILD)/bin/bench_discovery
 
 format:
 	find core agent simulator monitor dds tools tests bench -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i

@@ -38,6 +38,14 @@ class AgentNode {
 
   const FlightStack& stack() const { return stack_; }
   std::uint64_t neighbor_waits_timed_out() const { return neighbor_timeouts_; }
+  /// True once every in-neighbour state reader has matched its writer (at once
+  /// for an agent that subscribes to none: a leader, or a follower in global mode).
+  bool in_neighbours_matched() const {
+    for (const auto& r : neighbors_)
+      if (r->matched() < 1) return false;
+    return true;
+  }
+  std::size_t in_neighbour_readers() const { return neighbors_.size(); }
 
  private:
   void handle(const msg::SensorFrame& f);  ///< dedupe, then step; serialised

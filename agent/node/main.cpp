@@ -1,17 +1,56 @@
 // continuum-agent: the onboard software of one vehicle.
 #include <CLI/CLI.hpp>
+#include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <filesystem>
+#include <stop_token>
+#include <thread>
 
 #include "agent_node.hpp"
 #include "continuum/config.hpp"
+#include "continuum/dds/profile.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};
 void on_signal(int) { g_stop.store(true); }
+
+double seconds(std::chrono::system_clock::time_point t) {
+  return std::chrono::duration<double>(t.time_since_epoch()).count();
+}
+double seconds(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(t.time_since_epoch()).count();
+}
+
+// --matched-file: the discovery benchmark's end point for this agent. Written
+// (to a temp name, then renamed, so a reader never sees half a file) once every
+// in-neighbour reader has matched; steady_clock is CLOCK_MONOTONIC, common to
+// all processes of one machine, the unix time compares across machines.
+void report_matched(std::stop_token stop, const continuum::agent::AgentNode& node, int id,
+                    const std::string& path, std::chrono::steady_clock::time_point started) {
+  while (!stop.stop_requested() && !node.in_neighbours_matched())
+    std::this_thread::sleep_for(std::chrono::milliseconds(2));
+  if (stop.stop_requested()) return;
+  const auto mono = std::chrono::steady_clock::now();
+  const auto unix_now = std::chrono::system_clock::now();
+  const std::string tmp = path + ".tmp";
+  if (FILE* f = std::fopen(tmp.c_str(), "w")) {
+    std::fprintf(f,
+                 "{\"id\": %d, \"in_neighbour_readers\": %zu, \"started_monotonic_s\": %.6f, "
+                 "\"matched_monotonic_s\": %.6f, \"matched_unix_s\": %.6f}\n",
+                 id, node.in_neighbour_readers(), seconds(started), seconds(mono),
+                 seconds(unix_now));
+    const bool ok = std::fclose(f) == 0;
+    std::error_code ec;
+    if (ok) std::filesystem::rename(tmp, path, ec);
+    if (ok && !ec) return;
+  }
+  std::fprintf(stderr, "continuum-agent %d: cannot write %s\n", id, path.c_str());
+}
 }  // namespace
 
 int main(int argc, char** argv) {
+  const auto started = std::chrono::steady_clock::now();
   CLI::App app{
       "continuum-agent: one vehicle's flight stack (estimation, guidance, control) on DDS"};
   int id = 0;
@@ -20,12 +59,18 @@ int main(int argc, char** argv) {
   int domain = 0;
   continuum::agent::AgentNodeOptions opt;
   bool realtime = false;
+  std::string dds_profile, matched_file;
   app.add_option("--id", id, "this vehicle's agent id (from the config)")->required();
   app.add_option("--config", config, "team configuration (YAML)")
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--set", overrides, "override a config value: key.path=value (repeatable)");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--dds-profile", dds_profile,
+                 "Fast DDS XML profile (default: $FASTRTPS_DEFAULT_PROFILES_FILE; docs/deploy.md)");
+  app.add_option("--matched-file", matched_file,
+                 "write a JSON line here once every in-neighbour's state topic is matched "
+                 "(bench/discovery)");
   app.add_flag("--realtime", realtime, "do not wait for in-neighbour states (real-time clock)");
   app.add_option("--exit-after-silence", opt.sim_silence_s,
                  "exit when no sensor frame arrived for this long (s); 0: never")
@@ -36,6 +81,12 @@ int main(int argc, char** argv) {
     return app.exit(e) == 0 ? 0 : 2;
   }
   opt.lockstep = !realtime;
+  if (!dds_profile.empty()) {
+    if (const std::string err = continuum::dds::use_profile_file(dds_profile); !err.empty()) {
+      std::fprintf(stderr, "continuum-agent: %s\n", err.c_str());
+      return 2;
+    }
+  }
 
   continuum::TeamConfig cfg;
   try {
@@ -54,6 +105,10 @@ int main(int argc, char** argv) {
   try {
     continuum::dds::Participant participant(domain, "continuum-agent-" + std::to_string(id));
     continuum::agent::AgentNode node(participant, id, cfg, opt);
+    // Stopped and joined on every way out of this block, before the node goes.
+    std::jthread matched;
+    if (!matched_file.empty())
+      matched = std::jthread(report_matched, std::cref(node), id, matched_file, started);
     node.run(g_stop);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "continuum-agent %d: %s\n", id, e.what());

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "continuum/config.hpp"
+#include "continuum/dds/profile.hpp"
 #include "continuum/monitor/session.hpp"
 #include "monitor_node.hpp"
 
@@ -52,12 +53,15 @@ int main(int argc, char** argv) {
   bool json = false, live = false, no_live = false, no_truth = false;
   std::string ready_file;
   std::string json_file, log;
+  std::string dds_profile;
   double timeout_s = 0.0, truth_wait_s = 1.0;
   app.add_option("--config", config, "team configuration (YAML)")
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--set", overrides, "override a config value: key.path=value (repeatable)");
   app.add_option("--domain", domain, "DDS domain id (0..232)")->check(CLI::Range(0, 232));
+  app.add_option("--dds-profile", dds_profile,
+                 "Fast DDS XML profile (default: $FASTRTPS_DEFAULT_PROFILES_FILE; docs/deploy.md)");
   app.add_flag("--json", json, "print the summary as one JSON object on stdout");
   app.add_option("--json-file", json_file, "also write the JSON summary to this file");
   app.add_option("--log", log,
@@ -86,6 +90,12 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (!dds_profile.empty()) {
+    if (const std::string err = continuum::dds::use_profile_file(dds_profile); !err.empty()) {
+      std::fprintf(stderr, "continuum-monitor: %s\n", err.c_str());
+      return 2;
+    }
   }
   for (const std::string* p : {&json_file, &log})
     if (!p->empty() && !parent_exists(*p)) {

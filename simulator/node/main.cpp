@@ -7,6 +7,7 @@
 #include <nlohmann/json.hpp>
 
 #include "continuum/config.hpp"
+#include "continuum/dds/profile.hpp"
 #include "sim_node.hpp"
 
 namespace {
@@ -22,11 +23,14 @@ int main(int argc, char** argv) {
   continuum::sim::SimNodeOptions opt;
   std::string stats_file;
   bool json = false;
+  std::string dds_profile;
   app.add_option("--config", config, "team configuration (YAML)")
       ->required()
       ->check(CLI::ExistingFile);
   app.add_option("--set", overrides, "override a config value: key.path=value (repeatable)");
   app.add_option("--domain", opt.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
+  app.add_option("--dds-profile", dds_profile,
+                 "Fast DDS XML profile (default: $FASTRTPS_DEFAULT_PROFILES_FILE; docs/deploy.md)");
   app.add_flag("--realtime", opt.realtime, "pace ticks by the wall clock (default: lockstep)");
   app.add_option("--max-sim-time", opt.max_sim_time_s,
                  "stop at this simulated time (s); 0: run until stopped")
@@ -40,6 +44,12 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
+  }
+  if (!dds_profile.empty()) {
+    if (const std::string err = continuum::dds::use_profile_file(dds_profile); !err.empty()) {
+      std::fprintf(stderr, "continuum-sim: %s\n", err.c_str());
+      return 2;
+    }
   }
 
   continuum::TeamConfig cfg;

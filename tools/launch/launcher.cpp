@@ -1,14 +1,25 @@
 #include "launcher.hpp"
 
+#include <arpa/inet.h>
+#include <fcntl.h>
+#include <ifaddrs.h>
+#include <net/if.h>
+#include <netinet/in.h>
+#include <sched.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <sstream>
+#include <thread>
 
 namespace continuum::launch {
 
@@ -53,6 +64,18 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
   app.add_option("--grace", o.grace_s,
                  "s a process may take to stop after SIGTERM/SIGINT before SIGKILL (default 5)")
       ->check(CLI::NonNegativeNumber);
+  app.add_option("--netns", o.netns,
+                 "run each process in its own network namespace PREFIX-sim, PREFIX-agent<ID>, "
+                 "PREFIX-monitor (PREFIX-discovery) via `ip netns exec`, and this launcher in "
+                 "PREFIX-launch; they must exist (root only; docs/deploy.md)");
+  app.add_flag("--discovery-server", o.discovery_server,
+               "start a Fast DDS discovery server (fast-discovery-server, as `fastdds discovery`) "
+               "on a free port and make every process its client instead of multicast discovery");
+  app.add_option("--emit-compose", o.emit_compose,
+                 "write a docker-compose file for this team to FILE and exit (docs/deploy.md)");
+  app.add_flag("--mission-only", o.mission_only,
+               "start nothing: send the MissionCommand once the team's readers matched and stay "
+               "until SIGINT/SIGTERM (the compose file's mission service)");
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
@@ -63,6 +86,25 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
   if (o.start_at_s && *o.start_at_s < o.takeoff_at_s) {
     std::cerr << "continuum-launch: --start-at " << *o.start_at_s << " s is before --takeoff-at "
               << o.takeoff_at_s << " s\n";
+    exit_code = kExitBadInput;
+    return std::nullopt;
+  }
+  if (!o.netns.empty() &&
+      (o.netns.find('/') != std::string::npos || o.netns.front() == '.' || o.netns.size() > 200)) {
+    std::cerr << "continuum-launch: --netns " << o.netns
+              << ": expected a namespace name prefix (no '/', not starting with '.')\n";
+    exit_code = kExitBadInput;
+    return std::nullopt;
+  }
+  if (o.mission_only && (!o.emit_compose.empty() || !o.netns.empty() || o.discovery_server)) {
+    std::cerr << "continuum-launch: --mission-only starts nothing; it takes no --emit-compose, "
+                 "--netns or --discovery-server\n";
+    exit_code = kExitBadInput;
+    return std::nullopt;
+  }
+  if (!o.emit_compose.empty() && !o.netns.empty()) {
+    std::cerr << "continuum-launch: --emit-compose and --netns do not go together (compose gives "
+                 "every service its own network namespace)\n";
     exit_code = kExitBadInput;
     return std::nullopt;
   }
@@ -116,11 +158,90 @@ std::string find_executable(const std::string& name, const std::string& dir) {
   return {};
 }
 
+std::vector<std::string> netns_roles(const Options& opt, const TeamConfig& cfg) {
+  std::vector<std::string> r{"launch", "sim", "monitor"};
+  for (const auto& a : cfg.agents) r.push_back("agent" + std::to_string(a.id));
+  if (opt.discovery_server) r.push_back("discovery");
+  return r;
+}
+
+std::string netns_name(const std::string& prefix, const std::string& role) {
+  return prefix + "-" + role;
+}
+
+std::string netns_path(const std::string& name) { return "/run/netns/" + name; }
+
+std::string find_discovery_server() { return find_executable("fast-discovery-server", ""); }
+
+std::string discovery_env(const Deployment& dep) {
+  return dep.discovery_address + ":" + std::to_string(dep.discovery_port);
+}
+
+std::string enter_netns(const std::string& path) {
+  Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+  if (!fd.valid()) return path + ": " + std::strerror(errno);
+  if (::setns(fd.get(), CLONE_NEWNET) != 0)
+    return std::string("cannot enter network namespace ") + path + ": " + std::strerror(errno) +
+           (errno == EPERM ? " (needs root)" : "");
+  return {};
+}
+
+bool probe_discovery_endpoint(const std::string& ns_path, std::string& address, int& port,
+                              std::string* error) {
+  std::string err;
+  // A thread of its own: a network namespace is per thread, so only this
+  // short-lived one moves into the server's namespace.
+  std::thread([&] {
+    if (!ns_path.empty()) {
+      err = enter_netns(ns_path);
+      if (!err.empty()) return;
+      ifaddrs* ifs = nullptr;
+      if (::getifaddrs(&ifs) != 0) {
+        err = std::string("getifaddrs: ") + std::strerror(errno);
+        return;
+      }
+      for (ifaddrs* i = ifs; i; i = i->ifa_next) {
+        if (!i->ifa_addr || i->ifa_addr->sa_family != AF_INET) continue;
+        if ((i->ifa_flags & IFF_LOOPBACK) || !(i->ifa_flags & IFF_UP)) continue;
+        char buf[INET_ADDRSTRLEN];
+        const auto* sin = reinterpret_cast<const sockaddr_in*>(i->ifa_addr);
+        address = ::inet_ntop(AF_INET, &sin->sin_addr, buf, sizeof buf);
+        break;
+      }
+      ::freeifaddrs(ifs);
+      if (address.empty()) {
+        err = ns_path + " has no IPv4 address on an interface that is up";
+        return;
+      }
+    } else {
+      address = "127.0.0.1";
+    }
+    // Port 0: the kernel picks a free one. The server binds it a moment later;
+    // nothing else in a team takes ports outside the RTPS formula.
+    Fd s(::socket(AF_INET, SOCK_DGRAM | SOCK_CLOEXEC, 0));
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    ::inet_pton(AF_INET, address.c_str(), &a.sin_addr);
+    socklen_t len = sizeof a;
+    if (!s.valid() || ::bind(s.get(), reinterpret_cast<sockaddr*>(&a), sizeof a) != 0 ||
+        ::getsockname(s.get(), reinterpret_cast<sockaddr*>(&a), &len) != 0) {
+      err = "no free UDP port on " + address + ": " + std::strerror(errno);
+      return;
+    }
+    port = ntohs(a.sin_port);
+  }).join();
+  if (error) *error = err;
+  return err.empty();
+}
+
 std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cfg,
                                         const std::string& bin_dir, int domain,
                                         const std::string& dds_profile, const RunFiles& files,
-                                        bool monitor_live) {
-  const std::vector<std::string> env = {"FASTRTPS_DEFAULT_PROFILES_FILE=" + dds_profile};
+                                        bool monitor_live, const Deployment& dep) {
+  std::vector<std::string> env = {"FASTRTPS_DEFAULT_PROFILES_FILE=" + dds_profile};
+  // Fast DDS 2.9 makes a participant with the default (SIMPLE) discovery a
+  // client of the servers listed here; the profile can stay the same.
+  if (!dep.discovery_exe.empty()) env.push_back("ROS_DISCOVERY_SERVER=" + discovery_env(dep));
   auto common = [&](std::vector<std::string> argv) {
     argv.insert(argv.end(), {"--config", opt.config, "--domain", std::to_string(domain)});
     for (const auto& s : opt.sets) argv.insert(argv.end(), {"--set", s});
@@ -128,6 +249,12 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
   };
   const fs::path bin(bin_dir);
   std::vector<SpawnOptions> out;
+
+  if (!dep.discovery_exe.empty())
+    out.push_back({"discovery",
+                   {dep.discovery_exe, "-i", "0", "-l", dep.discovery_address, "-p",
+                    std::to_string(dep.discovery_port)},
+                   {"FASTRTPS_DEFAULT_PROFILES_FILE=" + dds_profile}});
 
   SpawnOptions sim{"sim", common({(bin / "continuum-sim").string()}), env};
   sim.argv.insert(sim.argv.end(), {"--stats-file", files.sim_stats});
@@ -147,7 +274,130 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
   mon.argv.push_back(monitor_live ? "--live" : "--no-live");
   if (monitor_live) mon.output = OutputMode::kInherit;
   out.push_back(std::move(mon));
+
+  if (!opt.netns.empty()) {
+    for (auto& c : out) {
+      std::string role = c.name;
+      role.erase(std::remove(role.begin(), role.end(), ' '), role.end());  // "agent 3" -> agent3
+      // ip execs the program (no fork), so the pid, the signals and PDEATHSIG
+      // are the program's own.
+      std::vector<std::string> wrapped{dep.ip_exe, "netns", "exec", netns_name(opt.netns, role)};
+      wrapped.insert(wrapped.end(), c.argv.begin(), c.argv.end());
+      c.argv = std::move(wrapped);
+    }
+  }
   return out;
+}
+
+namespace {
+
+std::string quoted(const std::string& s) { return nlohmann::json(s).dump(); }
+
+std::string flow_list(const std::vector<std::string>& v) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + quoted(v[i]);
+  return out + "]";
+}
+
+}  // namespace
+
+std::string compose_yaml(const Options& opt, const TeamConfig& cfg) {
+  // Paths inside the image (docker/Dockerfile).
+  const std::string image_config_dir = "/opt/continuum/config";
+  const std::string profile = image_config_dir + "/dds_multihost.xml";
+  // A config shipped in config/ is in the image; any other is mounted read-only.
+  std::error_code ec;
+  const fs::path cfg_abs = fs::weakly_canonical(fs::absolute(opt.config), ec);
+  const fs::path shipped = fs::weakly_canonical(default_config_dir(), ec);
+  const bool in_image = cfg_abs.parent_path() == shipped;
+  const std::string cfg_in = in_image ? image_config_dir + "/" + cfg_abs.filename().string()
+                                      : "/opt/continuum/team/" + cfg_abs.filename().string();
+  // The header names the config the way the file came about, independent of the cwd.
+  const std::string config_arg =
+      in_image ? "config/" + cfg_abs.filename().string() : cfg_abs.string();
+  const std::string domain = std::to_string(opt.domain.value_or(0));
+  // A fixed address for the discovery server: clients find it by address
+  // (ROS_DISCOVERY_SERVER), so the subnet is pinned when there is one.
+  const std::string subnet = "172.31.231.0/24", server_ip = "172.31.231.2";
+
+  auto args = [&](std::vector<std::string> argv) {
+    argv.insert(argv.end(), {"--config", cfg_in, "--domain", domain, "--dds-profile", profile});
+    for (const auto& s : opt.sets) argv.insert(argv.end(), {"--set", s});
+    return argv;
+  };
+  std::ostringstream y;
+  auto service = [&](const std::string& name, const std::vector<std::string>& command,
+                     const std::vector<std::string>& health,
+                     const std::vector<std::pair<std::string, std::string>>& depends,
+                     const std::string& extra = "") {
+    y << "  " << name << ":\n";
+    y << "    image: ${CONTINUUM_IMAGE:-continuum:latest}\n";
+    y << "    command: " << flow_list(command) << "\n";
+    if (opt.discovery_server && name != "discovery")
+      y << "    environment:\n      ROS_DISCOVERY_SERVER: " << quoted(server_ip + ":11811") << "\n";
+    if (!in_image)
+      y << "    volumes:\n      - " << quoted(cfg_abs.string() + ":" + cfg_in + ":ro") << "\n";
+    if (name == "discovery")
+      y << "    networks:\n      team:\n        ipv4_address: " << server_ip << "\n";
+    else
+      y << "    networks: [team]\n";
+    y << "    healthcheck:\n      test: " << flow_list(health) << "\n"
+      << "      interval: 1s\n      timeout: 2s\n      retries: 30\n";
+    if (!depends.empty()) {
+      y << "    depends_on:\n";
+      for (const auto& [d, cond] : depends)
+        y << "      " << d << ":\n        condition: " << cond << "\n";
+    }
+    y << extra;
+  };
+  const std::vector<std::string> alive{"CMD-SHELL", "kill -0 1"};
+
+  y << "# docker-compose file for the team of " << config_arg << " (" << cfg.agents.size()
+    << " agents), written by\n"
+    << "#   continuum-launch " << config_arg << " --emit-compose FILE"
+    << (opt.discovery_server ? " --discovery-server" : "");
+  for (const auto& s : opt.sets) y << " --set " << s;
+  y << "\n# Regenerate it rather than editing it (docs/deploy.md). Build the image first,\n"
+    << "# from the repository root:\n"
+    << "#   docker build -f docker/Dockerfile -t continuum .\n"
+    << "# then fly; the exit status is the monitor's verdict (0 held, 1 violated):\n"
+    << "#   docker-compose -f FILE up --exit-code-from monitor\n"
+    << "# Every service has its own network namespace on the bridge network `team`;\n"
+    << "# DDS runs over UDPv4 only (dds_multihost.xml: no shared memory between containers).\n"
+    << "version: \"2.4\"\n"
+    << "services:\n";
+  std::vector<std::pair<std::string, std::string>> base;
+  if (opt.discovery_server) {
+    base.emplace_back("discovery", "service_healthy");
+    service("discovery", {"fast-discovery-server", "-i", "0", "-l", "0.0.0.0", "-p", "11811"},
+            alive, {},
+            "    environment:\n      FASTRTPS_DEFAULT_PROFILES_FILE: " + quoted(profile) +
+                "\n    stop_signal: SIGINT  # SIGTERM would kill it without its shutdown\n");
+  }
+  service("sim", args({"continuum-sim"}), alive, base);
+  std::vector<std::pair<std::string, std::string>> team = base;
+  team.emplace_back("sim", "service_started");
+  for (const auto& a : cfg.agents) {
+    const std::string id = std::to_string(a.id);
+    // Healthy once it has matched its in-neighbours' state topics.
+    service("agent" + id,
+            args({"continuum-agent", "--id", id, "--matched-file", "/tmp/matched.json"}),
+            {"CMD", "test", "-f", "/tmp/matched.json"}, base);
+    team.emplace_back("agent" + id, "service_started");
+  }
+  service("monitor",
+          args({"continuum-monitor", "--no-live", "--json", "--ready-file", "/tmp/monitor.ready"}),
+          {"CMD", "test", "-f", "/tmp/monitor.ready"}, team);
+  // The MissionCommand goes out once the monitor has matched the team, as
+  // continuum-launch does; it must not end before the monitor (up
+  // --exit-code-from stops everything when any service ends).
+  std::vector<std::string> mission{"continuum-launch", cfg_in, "--mission-only", "--domain", domain,
+                                   "--dds-profile",    profile};
+  for (const auto& s : opt.sets) mission.insert(mission.end(), {"--set", s});
+  service("mission", mission, alive, {{"monitor", "service_healthy"}});
+  y << "networks:\n  team:\n    driver: bridge\n";
+  if (opt.discovery_server) y << "    ipam:\n      config:\n        - subnet: " << subnet << "\n";
+  return y.str();
 }
 
 int exit_code_from_monitor(const ExitStatus& s) {

@@ -38,6 +38,15 @@ struct Options {
   bool no_monitor_live = false;
   /// How long a process may take to stop after SIGTERM / SIGINT before SIGKILL.
   double grace_s = 5.0;
+  /// --netns PREFIX: every child runs in network namespace PREFIX-<role> (ip netns
+  /// exec) and the launcher itself in PREFIX-launch (docs/deploy.md).
+  std::string netns;
+  /// --discovery-server: a Fast DDS discovery server instead of multicast discovery.
+  bool discovery_server = false;
+  /// --emit-compose FILE: write the team's docker-compose file and exit.
+  std::string emit_compose;
+  /// --mission-only: only send the MissionCommand, once the team has matched (compose).
+  bool mission_only = false;
 };
 
 /// Parses argv with CLI11. Returns nullopt and sets `exit_code` when the program
@@ -68,21 +77,64 @@ std::string self_dir();
 /// `name` in dir if executable there, else the first match on $PATH; empty if none.
 std::string find_executable(const std::string& name, const std::string& dir);
 
+/// Where the team's processes run and how they discover each other.
+struct Deployment {
+  std::string ip_exe;             ///< ip(8), to wrap each child with --netns
+  std::string discovery_exe;      ///< fast-discovery-server, with --discovery-server
+  std::string discovery_address;  ///< where it listens (IPv4)
+  int discovery_port = 0;
+};
+
+/// The role names of the network namespaces (PREFIX-<role>): sim, agent<ID>,
+/// monitor, discovery (with --discovery-server) and launch (this program).
+std::vector<std::string> netns_roles(const Options& opt, const TeamConfig& cfg);
+std::string netns_name(const std::string& prefix, const std::string& role);
+/// /run/netns/NAME, where `ip netns add` binds a namespace.
+std::string netns_path(const std::string& name);
+
+/// Fast DDS's discovery-server executable: what `fastdds discovery` runs, started
+/// directly so signals reach it (the `fastdds` front end is a Python wrapper
+/// that does not pass SIGTERM on). Empty if not installed.
+std::string find_discovery_server();
+/// "ADDR:PORT" for ROS_DISCOVERY_SERVER (server id 0 is the first entry).
+std::string discovery_env(const Deployment& dep);
+
+/// A free UDP port and an address to listen on for the discovery server: inside
+/// the network namespace at `ns_path` (its first non-loopback IPv4 address) or,
+/// with an empty path, 127.0.0.1 here. False with the reason in *error.
+bool probe_discovery_endpoint(const std::string& ns_path, std::string& address, int& port,
+                              std::string* error);
+
+/// Moves this process into the network namespace at `path` (setns; needs
+/// CAP_SYS_ADMIN, i.e. root). Call before any thread exists. Empty or the reason.
+std::string enter_netns(const std::string& path);
+
+/// The docker-compose file (version 2.4) for the team: one service per agent,
+/// the simulator, the monitor (whose exit status is the run's with `up
+/// --exit-code-from monitor`), a mission service that sends the MissionCommand
+/// once the monitor is ready, and with --discovery-server a discovery service;
+/// a bridge network, UDP only (dds_multihost.xml), a healthcheck per service.
+/// A config in config/ is referred to inside the image, any other is bind-mounted.
+std::string compose_yaml(const Options& opt, const TeamConfig& cfg);
+
 /// Files a run uses in its private temp dir (log may be the user's).
 struct RunFiles {
   std::string sim_stats;
   std::string monitor_json;
-  std::string log;  ///< empty: no --log for the monitor
+  std::string log;            ///< empty: no --log for the monitor
   std::string monitor_ready;  ///< the monitor creates it once it has matched the team
 };
 
 /// Command lines of the team, in spawn order: sim, agents (config order),
 /// monitor. Every one gets --config, the --sets and --domain, and the DDS
 /// profile in its environment. `monitor_live` hands the monitor the terminal.
+/// With dep.discovery_exe the discovery server comes first (name "discovery")
+/// and every team process gets ROS_DISCOVERY_SERVER; with opt.netns every
+/// command is wrapped in `ip netns exec PREFIX-<role>`.
 std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cfg,
                                         const std::string& bin_dir, int domain,
                                         const std::string& dds_profile, const RunFiles& files,
-                                        bool monitor_live);
+                                        bool monitor_live, const Deployment& dep = {});
 
 /// The launcher's status from the monitor's: 0 and 1 as they are, 2 (bad input)
 /// as 2, anything else (3 = incomplete, a signal, ...) kExitFailure.

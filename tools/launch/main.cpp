@@ -1,14 +1,17 @@
 // continuum-launch: starts a team (sim, agents, monitor), sends the
 // MissionCommand, waits for the monitor's verdict and tears everything down.
 // Exit statuses and the flow are described in docs/launch.md.
+#include <poll.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 #include <memory>
 #include <sstream>
@@ -42,6 +45,55 @@ std::string fmt_s(double v) {
 
 bool is_interrupt(int sig) { return sig == SIGINT || sig == SIGTERM || sig == SIGHUP; }
 
+continuum::msg::MissionCommand mission_command(const continuum::TeamConfig& cfg, double takeoff_s,
+                                               double start_s) {
+  continuum::msg::MissionCommand cmd;
+  cmd.seq(1);
+  cmd.takeoff_time_s(takeoff_s);
+  cmd.mission_start_time_s(start_s);
+  cmd.land_now(false);
+  cmd.config_fingerprint(cfg.fingerprint);
+  return cmd;
+}
+
+// --mission-only (the compose file's mission service): the MissionCommand once
+// every process of the team has matched it, then stay, because it is latched
+// (transient local) for a process that restarts, until SIGINT / SIGTERM.
+int mission_only(const cl::Options& opt, const continuum::TeamConfig& cfg,
+                 cl::SignalWatch& signals) {
+  const int domain = opt.domain.value_or(0);
+  const double takeoff = opt.takeoff_at_s;
+  const double start = opt.start_at_s.value_or(cl::default_start_at_s(cfg, takeoff));
+  const std::size_t expected = cfg.agents.size() + 2;  // the agents, the sim, the monitor
+  auto say = [](const std::string& s) { std::cerr << "continuum-launch: " << s << std::endl; };
+  auto interrupted = [&](int wait_ms) {
+    pollfd p{signals.fd(), POLLIN, 0};
+    if (::poll(&p, 1, wait_ms) <= 0) return false;
+    const auto sigs = signals.take();
+    return std::any_of(sigs.begin(), sigs.end(), is_interrupt);
+  };
+  try {
+    cdds::Participant participant(domain, "continuum-launch");
+    MissionWriter writer(participant, cdds::topics::mission(), cdds::Qos::kLatched);
+    say("domain " + std::to_string(domain) + ": waiting for the team's " +
+        std::to_string(expected) + " readers of the MissionCommand");
+    while (static_cast<std::size_t>(writer.matched()) < expected)
+      if (interrupted(20)) return 0;
+    if (!writer.write(mission_command(cfg, takeoff, start))) {
+      say("Fast DDS refused the MissionCommand");
+      return cl::kExitFailure;
+    }
+    say("MissionCommand sent: take-off at " + fmt_s(takeoff) + " s, mission start at " +
+        fmt_s(start) + " s (sim time)");
+    while (!interrupted(1000)) {
+    }
+  } catch (const cdds::DdsError& e) {
+    say(std::string("DDS: ") + e.what());
+    return cl::kExitFailure;
+  }
+  return 0;
+}
+
 class Launcher {
  public:
   Launcher(const cl::Options& opt, continuum::TeamConfig cfg, cl::SignalWatch& signals)
@@ -52,7 +104,8 @@ class Launcher {
         grace_(std::chrono::duration_cast<cl::Clock::duration>(
             std::chrono::duration<double>(opt.grace_s))) {}
 
-  int run(int domain, const std::string& bin_dir, const std::string& dds_profile);
+  int run(int domain, const std::string& bin_dir, const std::string& dds_profile,
+          const cl::Deployment& dep);
 
  private:
   void say(const std::string& s) { team_.say("continuum-launch: " + s); }
@@ -120,7 +173,8 @@ int Launcher::plot(const std::string& bin_dir, const std::string& log) {
   return 0;
 }
 
-int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds_profile) {
+int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds_profile,
+                  const cl::Deployment& dep) {
   cl::TempDir tmp;
   cl::RunFiles files{tmp.path() + "/sim_stats.json", tmp.path() + "/monitor.json", opt_.log,
                      tmp.path() + "/monitor.ready"};
@@ -135,17 +189,24 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
   result.config_fingerprint = cfg_.fingerprint;
 
   const auto commands =
-      cl::team_commands(opt_, cfg_, bin_dir, domain, dds_profile, files, monitor_live);
+      cl::team_commands(opt_, cfg_, bin_dir, domain, dds_profile, files, monitor_live, dep);
   const auto deadline = cl::Clock::now() + std::chrono::duration_cast<cl::Clock::duration>(
                                                std::chrono::duration<double>(opt_.timeout_s));
 
-  std::vector<cl::Child*> sim, agents, monitor;
+  std::vector<cl::Child*> sim, agents, monitor, discovery;
   std::string failure;
   try {
     for (const auto& cmd : commands) {
       cl::Child& c = team_.spawn(cmd);
-      (cmd.name == "sim" ? sim : cmd.name == "monitor" ? monitor : agents).push_back(&c);
+      (cmd.name == "sim"         ? sim
+       : cmd.name == "monitor"   ? monitor
+       : cmd.name == "discovery" ? discovery
+                                 : agents)
+          .push_back(&c);
     }
+    if (!discovery.empty())
+      say("discovery server on " + cl::discovery_env(dep) +
+          (opt_.netns.empty() ? "" : " (" + cl::netns_name(opt_.netns, "discovery") + ")"));
   } catch (const cl::SpawnError& e) {
     failure = e.what();
   }
@@ -190,20 +251,16 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
       // (bounded) first means the command does not depend on history at all.
       const std::size_t expected = agents.size() + sim.size() + monitor.size();
       double match_wait_s = 10.0;
-      if (const char* w = std::getenv("CONTINUUM_MISSION_MATCH_WAIT_S")) match_wait_s = std::atof(w);
+      if (const char* w = std::getenv("CONTINUUM_MISSION_MATCH_WAIT_S"))
+        match_wait_s = std::atof(w);
       const auto match_deadline =
           cl::Clock::now() + std::chrono::duration_cast<cl::Clock::duration>(
                                  std::chrono::duration<double>(match_wait_s));
       while (static_cast<std::size_t>(writer->matched()) < expected &&
              cl::Clock::now() < match_deadline)
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      continuum::msg::MissionCommand cmd;
-      cmd.seq(1);
-      cmd.takeoff_time_s(result.takeoff_time_s);
-      cmd.mission_start_time_s(result.mission_start_time_s);
-      cmd.land_now(false);
-      cmd.config_fingerprint(cfg_.fingerprint);
-      if (!writer->write(cmd)) failure = "Fast DDS refused the MissionCommand";
+      if (!writer->write(mission_command(cfg_, result.takeoff_time_s, result.mission_start_time_s)))
+        failure = "Fast DDS refused the MissionCommand";
     } catch (const cdds::DdsError& e) {
       failure = std::string("DDS: ") + e.what();
     }
@@ -260,6 +317,9 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
     stop(monitor, SIGTERM);  // a monitor still running writes the summary so far
     stop(sim, SIGTERM);
     stop(agents, SIGTERM);
+    // Last, so nobody loses discovery while stopping; SIGTERM would kill it
+    // without its own shutdown (exit 143), SIGINT ends it with 0.
+    stop(discovery, SIGINT);
   }
   writer.reset();
   participant.reset();
@@ -280,6 +340,7 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
     // The contract: sim and agents exit 0 on SIGTERM; anything else is a fault.
     std::vector<cl::Child*> rest = sim;
     rest.insert(rest.end(), agents.begin(), agents.end());
+    rest.insert(rest.end(), discovery.begin(), discovery.end());
     for (auto* c : rest)
       if (!c->status().success()) {
         say(c->name() + " " + c->status().describe() + " at shutdown");
@@ -332,8 +393,23 @@ int main(int argc, char** argv) {
     return cl::kExitBadInput;
   }
 
+  if (!opt->emit_compose.empty()) {
+    std::ofstream out(opt->emit_compose);
+    out << cl::compose_yaml(*opt, cfg);
+    out.close();
+    if (!out) {
+      std::cerr << "continuum-launch: cannot write " << opt->emit_compose << "\n";
+      return cl::kExitBadInput;
+    }
+    std::cerr << "continuum-launch: wrote " << opt->emit_compose << " (" << cfg.agents.size()
+              << " agents); run it with docker-compose -f " << opt->emit_compose
+              << " up --exit-code-from monitor\n";
+    return 0;
+  }
+
   const std::string bin_dir = opt->bin_dir.empty() ? cl::self_dir() : opt->bin_dir;
   for (const char* name : {"continuum-sim", "continuum-agent", "continuum-monitor"}) {
+    if (opt->mission_only) break;
     const fs::path p = fs::path(bin_dir) / name;
     if (::access(p.c_str(), X_OK) != 0) {
       std::cerr << "continuum-launch: " << p.string() << ": " << std::strerror(errno)
@@ -353,6 +429,51 @@ int main(int argc, char** argv) {
   }
   // Our own participant reads it too.
   ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
+  if (opt->mission_only) return mission_only(*opt, cfg, *signals);
+
+  cl::Deployment dep;
+  if (!opt->netns.empty()) {
+    dep.ip_exe = cl::find_executable("ip", "/usr/sbin");
+    if (dep.ip_exe.empty()) dep.ip_exe = cl::find_executable("ip", "/sbin");
+    if (dep.ip_exe.empty()) {
+      std::cerr << "continuum-launch: --netns needs ip(8) (Debian package iproute2)\n";
+      return cl::kExitBadInput;
+    }
+    for (const auto& role : cl::netns_roles(*opt, cfg)) {
+      const std::string name = cl::netns_name(opt->netns, role);
+      if (!fs::exists(cl::netns_path(name), ec)) {
+        std::cerr << "continuum-launch: --netns " << opt->netns << ": network namespace " << name
+                  << " does not exist (" << cl::netns_path(name)
+                  << "); create it with ip netns add (docs/deploy.md)\n";
+        return cl::kExitBadInput;
+      }
+    }
+  }
+  if (opt->discovery_server) {
+    dep.discovery_exe = cl::find_discovery_server();
+    if (dep.discovery_exe.empty()) {
+      std::cerr << "continuum-launch: --discovery-server needs fast-discovery-server (Debian "
+                   "package fastdds-tools) on PATH\n";
+      return cl::kExitBadInput;
+    }
+    const std::string ns =
+        opt->netns.empty() ? "" : cl::netns_path(cl::netns_name(opt->netns, "discovery"));
+    std::string err;
+    if (!cl::probe_discovery_endpoint(ns, dep.discovery_address, dep.discovery_port, &err)) {
+      std::cerr << "continuum-launch: discovery server: " << err << "\n";
+      return cl::kExitBadInput;
+    }
+    ::setenv("ROS_DISCOVERY_SERVER", cl::discovery_env(dep).c_str(), 1);
+  }
+  if (!opt->netns.empty()) {
+    // Before any thread: every thread Fast DDS makes inherits it.
+    if (const std::string err =
+            cl::enter_netns(cl::netns_path(cl::netns_name(opt->netns, "launch")));
+        !err.empty()) {
+      std::cerr << "continuum-launch: --netns: " << err << "\n";
+      return cl::kExitBadInput;
+    }
+  }
 
   std::optional<cl::DomainLock> lock;
   const std::string lock_dir = cl::domain_lock_dir();
@@ -380,7 +501,7 @@ int main(int argc, char** argv) {
 
   try {
     Launcher launcher(*opt, std::move(cfg), *signals);
-    return launcher.run(lock->id(), bin_dir, profile.string());
+    return launcher.run(lock->id(), bin_dir, profile.string(), dep);
   } catch (const std::exception& e) {
     std::cerr << "continuum-launch: " << e.what() << "\n";
     return cl::kExitFailure;

@@ -1,0 +1,97 @@
+// The paper's five-agent flight with the simulator, each agent, the monitor
+// (and the launcher, and the discovery server) each in a network namespace of
+// its own, joined by veth pairs to a bridge in yet another namespace: every DDS
+// sample crosses a real interface over UDP (config/dds_multihost.xml, no shared
+// memory), and nothing touches the machine's own interfaces.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include "../e2e/run.hpp"
+#include "netns.hpp"
+
+using continuum::test::bin;
+using continuum::test::run;
+using continuum::test::source;
+using continuum::test::TestNetwork;
+using nlohmann::json;
+
+namespace {
+
+const std::vector<std::string> kAgents{"agent1", "agent2", "agent3", "agent4", "agent5"};
+
+std::vector<std::string> roles(bool discovery) {
+  std::vector<std::string> r{"launch", "sim", "monitor"};
+  r.insert(r.end(), kAgents.begin(), kAgents.end());
+  if (discovery) r.push_back("discovery");
+  return r;
+}
+
+// Flies config/five_agent.yaml across the namespaces; returns the launcher's JSON.
+json fly(const TestNetwork& net, bool discovery) {
+  std::vector<std::string> argv{bin("continuum-launch"),
+                                source("config/five_agent.yaml"),
+                                "--json",
+                                "--netns",
+                                net.prefix(),
+                                "--dds-profile",
+                                source("config/dds_multihost.xml"),
+                                "--timeout",
+                                "300"};
+  if (discovery) argv.push_back("--discovery-server");
+  const auto r = run(argv, 400);
+  const std::string tail = r.err.substr(r.err.size() > 6000 ? r.err.size() - 6000 : 0);
+  EXPECT_EQ(r.status, 0) << tail;
+  try {
+    return json::parse(r.out);
+  } catch (const json::exception& e) {
+    ADD_FAILURE() << "stdout is not JSON: " << e.what() << "\n" << tail;
+    return json::object();
+  }
+}
+
+void expect_held_with_traffic(const json& j, const TestNetwork& net) {
+  ASSERT_TRUE(j.contains("monitor") && j["monitor"].is_object()) << j.dump(2);
+  EXPECT_EQ(j["outcome"], "flight_ended");
+  EXPECT_TRUE(j["monitor"]["held"].get<bool>());
+  for (const char* c : {"containment", "collision", "local_deviation", "global_deviation"}) {
+    EXPECT_TRUE(j["monitor"]["constraints"][c]["held"].get<bool>()) << c;
+    EXPECT_GT(j["monitor"]["constraints"][c]["worst_margin_m"].get<double>(), 0.0) << c;
+  }
+  for (const auto& [name, how] : j["processes"].items())
+    EXPECT_EQ(how, "exited with status 0") << name;
+  // Each agent got its sensor frames (400 Hz over ~38 s of simulated time,
+  // well over 1 MB) through its own eth0, and the sim got every command.
+  for (const auto& a : kAgents) EXPECT_GT(net.rx_bytes(a), 1'000'000) << a;
+  EXPECT_GT(net.rx_bytes("sim"), 5'000'000);
+  EXPECT_GT(net.rx_bytes("monitor"), 500'000);
+}
+
+class MultiHost : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const std::string why = TestNetwork::unavailable_reason();
+    if (!why.empty()) GTEST_SKIP() << "cannot create network namespaces: " << why;
+  }
+};
+
+}  // namespace
+
+TEST_F(MultiHost, FiveAgentFlightOverUdpMulticastDiscovery) {
+  TestNetwork net(roles(false), true);
+  const json j = fly(net, false);
+  expect_held_with_traffic(j, net);
+}
+
+TEST_F(MultiHost, FiveAgentFlightWithDiscoveryServer) {
+  // No multicast crosses this bridge: simple discovery cannot work here (the
+  // launcher gives up after 60 s with exit 4, measured), so the flight proves
+  // the team found itself through the server.
+  TestNetwork net(roles(true), false);
+  const json j = fly(net, true);
+  expect_held_with_traffic(j, net);
+  ASSERT_TRUE(j["processes"].contains("discovery")) << j["processes"].dump();
+  // Every participant's announcements and endpoints went through the server
+  // (about 130 kB in a five-agent flight).
+  EXPECT_GT(net.rx_bytes("discovery"), 20'000);
+}
