@@ -6,7 +6,7 @@ continuum_test(test_deploy_compose SOURCES test_compose.cpp ../e2e/run.cpp
   LIBS yaml-cpp nlohmann_json::nlohmann_json LABELS integration)
 add_dependencies(test_deploy_compose continuum-launch)
 continuum_test(test_deploy_multihost SOURCES test_multihost.cpp netns.cpp ../e2e/run.cpp
-  LIBS nlohmann_json::nlohmann_json LABELS multihost SERIAL)
+  LIBS continuum_launchlib nlohmann_json::nlohmann_json LABELS multihost SERIAL)
 foreach(t continuum-launch continuum-sim continuum-agent continuum-monitor continuum-netns)
   if(TARGET ${t})
     add_dependencies(test_deploy_multihost ${t})

@@ -4,11 +4,18 @@
 // sample crosses a real interface over UDP (config/dds_multihost.xml, no shared
 // memory), and nothing touches the machine's own interfaces.
 #include <gtest/gtest.h>
+#include <unistd.h>
 
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "../e2e/run.hpp"
 #include "netns.hpp"
+#include "process.hpp"
+
+namespace cl = continuum::launch;
+namespace fs = std::filesystem;
 
 using continuum::test::bin;
 using continuum::test::run;
@@ -94,4 +101,65 @@ TEST_F(MultiHost, FiveAgentFlightWithDiscoveryServer) {
   // Every participant's announcements and endpoints went through the server
   // (about 130 kB in a five-agent flight).
   EXPECT_GT(net.rx_bytes("discovery"), 20'000);
+}
+
+// docs/deploy.md's two-machine procedure, with two namespaces for the two
+// machines and every command typed as there (ip netns exec in front): host A
+// runs the simulator, the monitor and, once the monitor is ready, the
+// MissionCommand (continuum-launch --mission-only); host B the five agents.
+TEST_F(MultiHost, TwoHostsStartedByHandAsInTheDeployGuide) {
+  TestNetwork net({"hostA", "hostB"}, true);
+  auto lock = cl::DomainLock::acquire_any(static_cast<std::uint64_t>(::getpid()));
+  ASSERT_TRUE(lock);
+  const fs::path dir =
+      fs::temp_directory_path() / ("continuum-twohost-" + std::to_string(::getpid()));
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  const std::string summary = (dir / "monitor.json").string(), ready = (dir / "ready").string();
+  auto cmd = [&](const std::string& host, std::vector<std::string> argv) {
+    std::vector<std::string> out{"/usr/sbin/ip", "netns", "exec", net.prefix() + "-" + host};
+    argv[0] = bin(argv[0]);
+    out.insert(out.end(), argv.begin(), argv.end());
+    for (const std::string& a : {std::string("--domain"), std::to_string(lock->id()),
+                                 std::string("--dds-profile"), source("config/dds_multihost.xml")})
+      out.push_back(a);
+    return out;
+  };
+  const std::string cfg = source("config/five_agent.yaml");
+  cl::Team team(STDERR_FILENO, STDERR_FILENO);
+  std::vector<cl::Child*> agents;
+  cl::Child& sim = team.spawn({"sim", cmd("hostA", {"continuum-sim", "--config", cfg}), {}});
+  for (int id = 1; id <= 5; ++id)
+    agents.push_back(
+        &team.spawn({"agent " + std::to_string(id),
+                     cmd("hostB", {"continuum-agent", "--id", std::to_string(id), "--config", cfg}),
+                     {}}));
+  cl::Child& monitor = team.spawn({"monitor",
+                                   cmd("hostA", {"continuum-monitor", "--config", cfg, "--no-live",
+                                                 "--json-file", summary, "--ready-file", ready}),
+                                   {}});
+  const auto ready_by = cl::Clock::now() + std::chrono::seconds(60);
+  while (!fs::exists(ready) && cl::Clock::now() < ready_by && monitor.running())
+    team.step(std::chrono::milliseconds(20));
+  ASSERT_TRUE(fs::exists(ready)) << "the monitor did not match the team across the two hosts";
+  cl::Child& mission =
+      team.spawn({"mission", cmd("hostA", {"continuum-launch", cfg, "--mission-only"}), {}});
+  team.wait_all({&monitor}, cl::Clock::now() + std::chrono::seconds(300));
+  team.stop({&mission}, SIGINT, std::chrono::seconds(5));
+  team.stop({&sim}, SIGTERM, std::chrono::seconds(5));
+  team.stop(agents, SIGTERM, std::chrono::seconds(5));
+
+  EXPECT_EQ(monitor.status().describe(), "exited with status 0");
+  for (cl::Child* c : std::vector<cl::Child*>{&sim, &mission})
+    EXPECT_EQ(c->status().describe(), "exited with status 0") << c->name();
+  for (cl::Child* c : agents)
+    EXPECT_EQ(c->status().describe(), "exited with status 0") << c->name();
+  std::ifstream in(summary);
+  const json j = json::parse(in);
+  EXPECT_TRUE(j["held"].get<bool>());
+  for (const char* c : {"containment", "collision", "local_deviation", "global_deviation"})
+    EXPECT_TRUE(j["constraints"][c]["held"].get<bool>()) << c;
+  // Host B's only way to the simulator is its eth0.
+  EXPECT_GT(net.rx_bytes("hostB"), 5'000'000);
+  fs::remove_all(dir);
 }
