@@ -19,9 +19,12 @@ RUN cmake -S . -B /build -DCMAKE_BUILD_TYPE=Release \
 RUN for b in continuum-sim continuum-agent continuum-monitor continuum-launch continuum-plan; do \
       ldd "/build/bin/$b"; done \
     | awk '$2 == "=>" && $3 ~ /^\// {print $3}' | sort -u \
-    | while read -r lib; do dpkg -S "$lib" 2>/dev/null || dpkg -S "$(realpath "$lib")"; done \
+    | while read -r lib; do \
+        dpkg -S "$lib" 2>/dev/null || dpkg -S "$(realpath "$lib")" 2>/dev/null || echo "MISSING:$lib"; \
+      done \
     | cut -d: -f1 | sort -u > /build/runtime-packages.txt \
- && cat /build/runtime-packages.txt
+ && cat /build/runtime-packages.txt \
+ && ! grep -qx MISSING /build/runtime-packages.txt
 
 FROM debian:bookworm-slim AS runtime
 COPY --from=build /build/runtime-packages.txt /tmp/
