@@ -11,7 +11,7 @@ version: "2.4"
 services:
   sim:
     image: ${CONTINUUM_IMAGE:-continuum:latest}
-    command: ["continuum-sim", "--config", "/opt/continuum/config/five_agent.yaml", "--domain", "0", "--dds-profile", "/opt/continuum/config/dds_multihost.xml"]
+    command: ["continuum-sim", "--truth-readers", "1", "--config", "/opt/continuum/config/five_agent.yaml", "--domain", "0", "--dds-profile", "/opt/continuum/config/dds_multihost.xml"]
     networks: [team]
     healthcheck:
       test: ["CMD-SHELL", "kill -0 1"]

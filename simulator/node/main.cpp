@@ -38,6 +38,10 @@ int main(int argc, char** argv) {
   app.add_option("--lockstep-timeout", opt.lockstep_timeout_s,
                  "wall time (s) a vehicle may take to answer one tick in lockstep")
       ->check(CLI::PositiveNumber);
+  app.add_option("--truth-readers", opt.truth_readers,
+                 "ground-truth readers (e.g. the monitor) to wait for before the first tick, "
+                 "so none misses the start (default: 0)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--stats-file", stats_file, "write the run's statistics (JSON) here at exit");
   app.add_flag("--json", json, "print the run's statistics as JSON on stdout at exit");
   try {

@@ -78,16 +78,18 @@ bool SimNode::wait_for_team(const std::atomic<bool>& stop) {
     bool ready = have_mission_.load() || opt_.realtime;
     for (const auto& v : vehicles_)
       ready = ready && v.sensors->matched() > 0 && v.command->matched() > 0;
-    if (ready) return true;
+    const bool truth_ready = truth_->matched() >= opt_.truth_readers;
+    if (ready && truth_ready) return true;
     if (Clock::now() - last_report > std::chrono::seconds(5)) {
       last_report = Clock::now();
       std::string missing;
       for (const auto& v : vehicles_)
         if (v.sensors->matched() == 0 || v.command->matched() == 0)
           missing += " " + std::to_string(v.id);
-      std::fprintf(stderr, "continuum-sim: waiting for%s%s\n",
+      std::fprintf(stderr, "continuum-sim: waiting for%s%s%s\n",
                    missing.empty() ? "" : (" agents" + missing).c_str(),
-                   have_mission_.load() ? "" : " (and the mission command)");
+                   truth_ready ? "" : " (a ground-truth reader)",
+                   have_mission_.load() || opt_.realtime ? "" : " (and the mission command)");
     }
     std::unique_lock<std::mutex> lock(mutex_);
     cv_.wait_for(lock, std::chrono::milliseconds(20));

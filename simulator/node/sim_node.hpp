@@ -24,6 +24,9 @@ struct SimNodeOptions {
   bool realtime = false;
   double max_sim_time_s = 0.0;       ///< 0: run until stopped
   double lockstep_timeout_s = 10.0;  ///< wall time an agent may take to answer one tick
+  /// Ground-truth readers (monitors, loggers) the first tick waits for: a
+  /// volatile writer drops what it writes before a reader has matched.
+  int truth_readers = 0;
 };
 
 struct SimStats {

@@ -257,7 +257,8 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
                    {"FASTRTPS_DEFAULT_PROFILES_FILE=" + dds_profile}});
 
   SpawnOptions sim{"sim", common({(bin / "continuum-sim").string()}), env};
-  sim.argv.insert(sim.argv.end(), {"--stats-file", files.sim_stats});
+  // The monitor must see the flight's ground truth from its first tick.
+  sim.argv.insert(sim.argv.end(), {"--stats-file", files.sim_stats, "--truth-readers", "1"});
   if (opt.realtime) sim.argv.push_back("--realtime");
   out.push_back(std::move(sim));
 
@@ -374,7 +375,7 @@ std::string compose_yaml(const Options& opt, const TeamConfig& cfg) {
             "    environment:\n      FASTRTPS_DEFAULT_PROFILES_FILE: " + quoted(profile) +
                 "\n    stop_signal: SIGINT  # SIGTERM would kill it without its shutdown\n");
   }
-  service("sim", args({"continuum-sim"}), alive, base);
+  service("sim", args({"continuum-sim", "--truth-readers", "1"}), alive, base);
   std::vector<std::pair<std::string, std::string>> team = base;
   team.emplace_back("sim", "service_started");
   for (const auto& a : cfg.agents) {
