@@ -128,7 +128,8 @@ TEST_F(MultiHost, TwoHostsStartedByHandAsInTheDeployGuide) {
   const std::string cfg = source("config/five_agent.yaml");
   cl::Team team(STDERR_FILENO, STDERR_FILENO);
   std::vector<cl::Child*> agents;
-  cl::Child& sim = team.spawn({"sim", cmd("hostA", {"continuum-sim", "--config", cfg, "--truth-readers", "1"}), {}});
+  cl::Child& sim = team.spawn(
+      {"sim", cmd("hostA", {"continuum-sim", "--config", cfg, "--truth-readers", "1"}), {}});
   for (int id = 1; id <= 5; ++id)
     agents.push_back(
         &team.spawn({"agent " + std::to_string(id),
