@@ -100,6 +100,14 @@ int main(int argc, char** argv) {
     if (!out) std::fprintf(stderr, "continuum-sim: cannot write %s\n", stats_file.c_str());
   }
   if (json) std::printf("%s\n", j.dump().c_str());
+  if (ok && !s.flight_done && !g_stop.load() && opt.max_sim_time_s > 0 &&
+      s.sim_time_s >= opt.max_sim_time_s) {
+    std::fprintf(stderr,
+                 "continuum-sim: sim-time limit %.3f s reached before every vehicle reported its "
+                 "flight done\n",
+                 opt.max_sim_time_s);
+    return 1;
+  }
   if (!ok) {
     std::string ids;
     for (int id : s.unresponsive) ids += " " + std::to_string(id);

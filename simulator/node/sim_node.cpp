@@ -197,7 +197,7 @@ bool SimNode::run(const std::atomic<bool>& stop) {
   }
   stats_.wall_time_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   // The flight is over but the team may still be reading: stay until stopped.
-  while (stats_.flight_done && !stop.load() && opt_.max_sim_time_s <= 0)
+  while (stats_.flight_done && !stop.load())
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   stats_.sim_time_s = world_.time_s();
   stats_.contacts = world_.contacts().size();

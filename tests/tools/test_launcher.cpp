@@ -384,6 +384,10 @@ TEST_F(LauncherTest, ParallelLaunchersGetDifferentDomains) {
   const auto deadline = cl::Clock::now() + 10s;
   while (!fs::exists(fake2 + "/monitor.ready") && cl::Clock::now() < deadline)
     std::this_thread::sleep_for(5ms);
+  // Each launcher polls for its monitor's ready file every 20 ms; a monitor
+  // released before its launcher saw the file is (rightly) "exited before the
+  // flight started". Give both launchers time to see theirs, even on a loaded machine.
+  std::this_thread::sleep_for(500ms);
   std::ofstream(f("release")) << "";
   std::ofstream(fake2 + "/release") << "";
   EXPECT_TRUE(a.finish().success()) << a.err;

@@ -126,6 +126,18 @@ double default_start_at_s(const TeamConfig& cfg, double takeoff_at_s) {
   return takeoff_at_s + takeoff_climb_s(cfg) + kTakeoffSettle_s;
 }
 
+double flight_sim_time_limit_s(const Options& opt, const TeamConfig& cfg) {
+  double plan_s = 0.0;
+  for (std::size_t i = 0; i < cfg.plan.waypoints.size(); ++i) {
+    const PlanWaypoint& w = cfg.plan.waypoints[i];
+    if (i > 0) plan_s += w.duration_s > 0.0 ? w.duration_s : cfg.plan.segment_duration_s;
+    plan_s += w.hold_s;
+  }
+  const double land_s = cfg.control.land_delay_s + cfg.team.altitude_m / cfg.control.land_speed_m_s;
+  return opt.start_at_s.value_or(default_start_at_s(cfg, opt.takeoff_at_s)) + plan_s + land_s +
+         kFlightSimTimeMargin_s;
+}
+
 std::string default_config_dir() {
   if (const char* d = std::getenv("CONTINUUM_CONFIG_DIR"); d && *d) return d;
   return CONTINUUM_DEFAULT_CONFIG_DIR;
@@ -259,6 +271,10 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
   SpawnOptions sim{"sim", common({(bin / "continuum-sim").string()}), env};
   // The monitor must see the flight's ground truth from its first tick.
   sim.argv.insert(sim.argv.end(), {"--stats-file", files.sim_stats, "--truth-readers", "1"});
+  // A flight that cannot end (a vehicle that never finishes its take-off, say)
+  // must not tick on silently until the wall-clock timeout.
+  sim.argv.insert(sim.argv.end(),
+                  {"--max-sim-time", std::to_string(flight_sim_time_limit_s(opt, cfg))});
   if (opt.realtime) sim.argv.push_back("--realtime");
   out.push_back(std::move(sim));
 

@@ -65,6 +65,10 @@ double takeoff_climb_s(const TeamConfig& cfg);
 inline constexpr double kTakeoffSettle_s = 1.0;
 /// Sim time of mission start when --start-at is not given.
 double default_start_at_s(const TeamConfig& cfg, double takeoff_at_s);
+/// Sim time by which the flight must be over: mission start, the plan, the
+/// landing, and kFlightSimTimeMargin_s; passed to continuum-sim --max-sim-time.
+inline constexpr double kFlightSimTimeMargin_s = 120.0;
+double flight_sim_time_limit_s(const Options& opt, const TeamConfig& cfg);
 
 /// $CONTINUUM_CONFIG_DIR, else the source tree's config/ (a compile definition).
 std::string default_config_dir();
