@@ -36,3 +36,52 @@ add_subdirectory(monitor)
 add_subdirectory(tools)
 add_subdirectory(bench)
 add_subdirectory(tests)
+
+# The config loader's libFuzzer target (fuzz/): needs clang with libFuzzer.
+# AUTO builds it when clang++ can link -fsanitize=fuzzer; ON requires it.
+set(CONTINUUM_FUZZ AUTO CACHE STRING "build the config fuzzer (AUTO, ON, OFF)")
+set(CONTINUUM_FUZZ_SECONDS 20 CACHE STRING "wall time of the fuzz test in ctest (s)")
+if(NOT CONTINUUM_FUZZ STREQUAL "OFF")
+  find_program(CONTINUUM_CLANGXX NAMES clang++ clang++-14)
+  set(fuzz_ok FALSE)
+  if(CONTINUUM_CLANGXX)
+    set(probe ${CMAKE_BINARY_DIR}/fuzz_probe)
+    file(WRITE ${probe}.cpp
+      "#include <cstddef>\n#include <cstdint>\n"
+      "extern \"C\" int LLVMFuzzerTestOneInput(const std::uint8_t*, std::size_t) { return 0; }\n")
+    execute_process(COMMAND ${CONTINUUM_CLANGXX} -fsanitize=fuzzer,address ${probe}.cpp -o ${probe}
+                    RESULT_VARIABLE probe_rc OUTPUT_QUIET ERROR_QUIET)
+    if(probe_rc EQUAL 0)
+      set(fuzz_ok TRUE)
+    endif()
+  endif()
+  if(fuzz_ok)
+    message(STATUS "config fuzzer: building with ${CONTINUUM_CLANGXX}")
+    include(ExternalProject)
+    ExternalProject_Add(fuzz_config_project
+      SOURCE_DIR ${PROJECT_SOURCE_DIR}/fuzz
+      BINARY_DIR ${CMAKE_BINARY_DIR}/fuzz
+      CMAKE_ARGS -DCMAKE_CXX_COMPILER=${CONTINUUM_CLANGXX} -DCMAKE_BUILD_TYPE=RelWithDebInfo
+      INSTALL_COMMAND ""
+      BUILD_ALWAYS TRUE)
+    # The fuzzer writes what it finds into the first directory; the seeds are
+    # every shipped config and every known-bad one.
+    add_test(NAME fuzz_config_loader
+      COMMAND ${CMAKE_COMMAND} -E env ASAN_OPTIONS=detect_leaks=0
+        ${CMAKE_BINARY_DIR}/fuzz/fuzz_config -max_total_time=${CONTINUUM_FUZZ_SECONDS}
+        -print_final_stats=1 -timeout=10 -rss_limit_mb=1024
+        -artifact_prefix=${CMAKE_BINARY_DIR}/fuzz/
+        ${CMAKE_BINARY_DIR}/fuzz/corpus ${PROJECT_SOURCE_DIR}/config
+        ${PROJECT_SOURCE_DIR}/tests/config/bad)
+    set_tests_properties(fuzz_config_loader PROPERTIES LABELS fuzz
+      FIXTURES_REQUIRED fuzz_corpus TIMEOUT 120)
+    add_test(NAME fuzz_corpus_dir COMMAND ${CMAKE_COMMAND} -E make_directory
+      ${CMAKE_BINARY_DIR}/fuzz/corpus)
+    set_tests_properties(fuzz_corpus_dir PROPERTIES FIXTURES_SETUP fuzz_corpus LABELS fuzz)
+  elseif(CONTINUUM_FUZZ STREQUAL "ON")
+    message(FATAL_ERROR "CONTINUUM_FUZZ=ON but no clang++ that links -fsanitize=fuzzer "
+                        "(Debian: apt-get install clang libclang-rt-14-dev)")
+  else()
+    message(STATUS "config fuzzer: not built (no clang++ with libFuzzer)")
+  endif()
+endif()

@@ -6,7 +6,7 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=RelWithDebInfo
 # Debian 12 packages; nothing is downloaded from anywhere else.
 DEB_PACKAGES := cmake g++ make pkg-config libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools \
   libeigen3-dev libyaml-cpp-dev libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev \
-  libbenchmark-dev python3 python3-matplotlib python3-numpy
+  libbenchmark-dev python3 python3-matplotlib python3-numpy clang libclang-rt-14-dev
 
 .PHONY: all deps build test demo bench format clean
 

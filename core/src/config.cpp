@@ -493,7 +493,7 @@ std::uint64_t fnv1a64(std::string_view bytes) {
 TeamConfig parse_team_config(const yaml::Node& root) {
   root.expect_map();
   reject_duplicate_keys(root);
-  root.allow_keys({"team", "agents", "plan", "simulation", "control"});
+  root.allow_keys({"team", "agents", "plan", "simulation", "control", "faults"});
   TeamConfig cfg;
   cfg.file = root.source().file;
   cfg.team = parse_team(root["team"]);
@@ -507,6 +507,8 @@ TeamConfig parse_team_config(const yaml::Node& root) {
     cfg.sim = parse_simulation_params(*s);
   if (auto c = root.optional("control"); c && !c->raw().IsNull())
     cfg.control = parse_control_params(*c);
+  if (auto f = root.optional("faults"); f && !f->raw().IsNull())
+    cfg.faults = parse_fault_params(*f);
   cfg.fingerprint = fnv1a64(canonical_yaml(root));
   return cfg;
 }

@@ -24,7 +24,7 @@ SampleAssembler::SampleAssembler(std::vector<int> ids, PositionSource source, do
 
 bool SampleAssembler::complete(const Pending& p) const {
   for (int id : ids_)
-    if (!p.states.count(id)) return false;
+    if (!p.states.count(id) && !(lost_.count(id) && last_state_.count(id))) return false;
   if (source_ == PositionSource::kEstimate) return true;
   if (!p.truth) return false;
   for (int id : ids_)
@@ -40,7 +40,8 @@ void SampleAssembler::emit(std::map<std::uint64_t, Pending>::iterator it) {
   s.tick = it->first;
   s.time_s = p.truth ? p.truth->time_s : p.states.begin()->second.stamp_s;
   for (int id : ids_) {
-    const StateFrame& f = p.states.at(id);
+    const auto st = p.states.find(id);
+    const StateFrame& f = st != p.states.end() ? st->second : last_state_.at(id);
     AgentInput a;
     a.mode = f.mode;
     a.estimate_m = f.position_m;
@@ -99,6 +100,7 @@ void SampleAssembler::add_state(const StateFrame& f) {
     return;
   }
   if (!first_stamp_) first_stamp_ = f.stamp_s;
+  last_state_[f.id] = f;
   if (!last_emitted_ || f.tick > *last_emitted_) pending_[f.tick].states[f.id] = f;
   if (source_ == PositionSource::kAuto && !truth_seen_ &&
       f.stamp_s - *first_stamp_ >= truth_wait_s_) {
@@ -107,6 +109,11 @@ void SampleAssembler::add_state(const StateFrame& f) {
   } else {
     settle(f.tick);
   }
+}
+
+void SampleAssembler::mark_lost(int id) {
+  if (!idset_.count(id) || !lost_.insert(id).second) return;
+  settle(std::nullopt);  // ticks waiting only for it are complete now
 }
 
 std::vector<Sample> SampleAssembler::take_ready() {

@@ -1,5 +1,7 @@
 #include "continuum/monitor/session.hpp"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <utility>
 
@@ -20,7 +22,10 @@ Session::Session(const TeamConfig& cfg, SessionOptions opt)
       assembler_(ev_.ids(), opt_.source, opt_.truth_wait_s),
       phase_(ev_.plan_duration_s()),
       judge_(ev_) {
-  for (int id : ev_.ids()) live_[id];
+  for (int id : ev_.ids()) {
+    live_[id];
+    team_ids_.insert(id);
+  }
   if (!opt_.log_path.empty()) {
     log_ = std::make_unique<CsvLog>(opt_.log_path);
     write_json_file(sidecar_path(opt_.log_path),
@@ -29,6 +34,36 @@ Session::Session(const TeamConfig& cfg, SessionOptions opt)
 }
 
 void Session::on_state(const StateFrame& f) {
+  StateSample c;
+  c.id = f.id;
+  c.stamp_s = f.stamp_s;
+  c.mode = static_cast<std::uint8_t>(f.mode);
+  c.position_m = f.position_m;
+  c.velocity_m_s = f.velocity_m_s;
+  c.desired_position_m = f.desired_position_m;
+  c.global_desired_m = f.global_desired_m;
+  const int topic = f.topic_id != 0 ? f.topic_id : f.id;
+  if (auto r = check_state(c, topic, team_ids_, ev_.config().faults.samples, clock_s_)) {
+    if (rejected_.count(*r) == 0)
+      std::fprintf(stderr,
+                   "continuum-monitor: rejected a state from agent %d's topic (id field %d, "
+                   "stamp %.3f s): %s; counting further ones\n",
+                   topic, f.id, f.stamp_s, to_string(*r));
+    rejected_.add(*r);
+    return;
+  }
+  clock_s_ = std::max(clock_s_.value_or(f.stamp_s), f.stamp_s);
+  AgentFaults& af = faults_[f.id];
+  if (f.using_fallback) {
+    ++af.fallback_states;
+    if (!af.first_fallback_s) af.first_fallback_s = f.stamp_s;
+    af.last_fallback_s = f.stamp_s;
+  }
+  af.mocap_gaps = f.mocap_gaps;
+  af.stale_neighbor_events = f.stale_neighbor_events;
+  af.link_lost = f.link_lost;
+  af.rejected = f.rejected_samples;
+  if (f.mode == FlightMode::kFailsafe && !af.failsafe_at_s) af.failsafe_at_s = f.stamp_s;
   const auto it = live_.find(f.id);
   if (it != live_.end()) {
     LiveAgent& a = it->second;
@@ -45,7 +80,18 @@ void Session::on_state(const StateFrame& f) {
   assembler_.add_state(f);
 }
 
-void Session::on_truth(const TruthFrame& f) { assembler_.add_truth(f); }
+void Session::on_agent_lost(int id) {
+  if (!live_.count(id) || assembler_.lost().count(id) || flight_ended_) return;
+  std::fprintf(stderr, "continuum-monitor: agent %d lost (liveliness) after t = %.3f s\n", id,
+               clock_s_.value_or(0.0));
+  lost_at_[id] = clock_s_.value_or(0.0);
+  assembler_.mark_lost(id);
+}
+
+void Session::on_truth(const TruthFrame& f) {
+  if (std::isfinite(f.time_s)) clock_s_ = std::max(clock_s_.value_or(f.time_s), f.time_s);
+  assembler_.add_truth(f);
+}
 
 void Session::on_mission(const MissionFrame& f) {
   const std::uint64_t mine = ev_.config().fingerprint;
@@ -81,7 +127,9 @@ void Session::process() {
   }
   if (!flight_ended_) {
     bool all = true;
-    for (const auto& [id, a] : live_) all = all && a.seen && a.mission_complete;
+    for (const auto& [id, a] : live_)
+      all = all && ((a.seen && a.mission_complete) || lost_at_.count(id));
+    all = all && lost_at_.size() < live_.size();
     flight_ended_ = all;
   }
 }
@@ -103,6 +151,15 @@ Verdict Session::finish(bool interrupted, bool timed_out) {
     v.reason = *bad_input_;
   } else {
     v = decide(ev_, judge_, run_info());
+    if (!lost_at_.empty() && v.exit_code == 0) {
+      // Every constraint held while judged, but a vehicle's record ends early.
+      v.status = Verdict::Status::kIncomplete;
+      v.exit_code = 3;
+      v.reason = "";
+      for (const auto& [id, t] : lost_at_)
+        v.reason += (v.reason.empty() ? "agent " : ", agent ") + std::to_string(id) +
+                    " lost at t = " + std::to_string(t) + " s";
+    }
   }
   if (log_) {
     log_->flush();
@@ -133,11 +190,40 @@ RunInfo Session::run_info() const {
 }
 
 nlohmann::json Session::summary_json(const Verdict& v) const {
-  return report_json(ev_, judge_, run_info(), v);
+  nlohmann::json j = report_json(ev_, judge_, run_info(), v);
+  nlohmann::json& fj = j["faults"];
+  fj = nlohmann::json::object();
+  std::uint64_t link_lost = 0;
+  for (const auto& [id, af] : faults_) {
+    auto opt = [](const std::optional<double>& v) {
+      return v ? nlohmann::json(*v) : nlohmann::json(nullptr);
+    };
+    fj["agents"][std::to_string(id)] = {{"fallback_states", af.fallback_states},
+                                        {"first_fallback_s", opt(af.first_fallback_s)},
+                                        {"last_fallback_s", opt(af.last_fallback_s)},
+                                        {"mocap_gaps", af.mocap_gaps},
+                                        {"stale_neighbor_events", af.stale_neighbor_events},
+                                        {"link_lost", af.link_lost},
+                                        {"rejected_samples", af.rejected},
+                                        {"failsafe_at_s", opt(af.failsafe_at_s)}};
+    link_lost += af.link_lost;
+  }
+  fj["link_lost_total"] = link_lost;
+  j["lost_agents"] = nlohmann::json::object();
+  for (const auto& [id, t] : lost_at_) j["lost_agents"][std::to_string(id)] = t;
+  nlohmann::json& r = j["rejected_states"];
+  r["total"] = rejected_.total();
+  for (std::size_t i = 0; i < kSampleRejectCount; ++i) {
+    const auto reason = static_cast<SampleReject>(i);
+    r[to_string(reason)] = rejected_.count(reason);
+  }
+  return j;
 }
 
 std::string Session::summary_text(const Verdict& v) const {
-  return report_text(ev_, judge_, run_info(), v);
+  std::string text = report_text(ev_, judge_, run_info(), v);
+  if (rejected_.total() > 0) text += "rejected states: " + rejected_.describe() + "\n";
+  return text;
 }
 
 std::string Session::live_table(bool colour) const {

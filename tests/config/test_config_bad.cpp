@@ -83,7 +83,7 @@ const BadCase kCases[] = {
     {"unknown_plan_key", 13, 3, "plan.speed: unknown key 'speed'"},
     {"unknown_simulation_key", 16, 14, "simulation.bogus: unknown key 'bogus'"},
     {"unknown_team_key", 6, 3, "team.colour: unknown key 'colour'"},
-    {"unknown_top_key", 16, 1, "faults: unknown key 'faults'"},
+    {"unknown_top_key", 16, 1, "failures: unknown key 'failures'"},
     {"unknown_waypoint_key", 15, 22, "plan.waypoints.1.spin: unknown key 'spin'"},
     {"v_max_negative", 13, 10, "plan.v_max: must be >= 0 m/s, found -0.5"},
     {"waypoint_bad_id_key", 15, 23, "plan.waypoints.1.leaders.one: 'one' is not an agent id"},

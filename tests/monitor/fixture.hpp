@@ -82,6 +82,8 @@ struct Flight {
   bool truth = true;
   Offset offset = [](int, double) { return Vec3::Zero(); };
   std::uint64_t fingerprint = 0;
+  /// Called before each tick's states: extra (e.g. hostile) frames for the session.
+  std::function<void(Session&, std::uint64_t tick, double t)> inject;
 };
 
 // 60 Hz states (every 7th 400 Hz tick, close enough for a synthetic flight):
@@ -104,6 +106,7 @@ inline std::size_t fly(Session& s, const Flight& f) {
     }
     const double tau = t - f.mission_start_s;
     if (tau >= 0.0 && tau <= T) ++judged;
+    if (f.inject) f.inject(s, tick, t);
     TruthFrame truth;
     truth.tick = tick;
     truth.time_s = t;

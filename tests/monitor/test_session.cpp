@@ -123,6 +123,64 @@ TEST(Session, InterruptedIsIncompleteAndAForeignConfigurationIsBadInput) {
   }
 }
 
+// Hostile and broken states are rejected per reason and never judged: the
+// flight below holds only because none of them reaches the evaluator (agent
+// 1's position claimed on agent 2's topic would put it 30 m off its plan).
+TEST(Session, HostileStatesAreRejectedPerReasonAndNeverJudged) {
+  for (bool truth : {true, false}) {
+    const auto cfg = cm::testing::team_config();
+    cm::Session s(cfg, {});
+    Flight f;
+    f.truth = truth;
+    std::uint64_t injected = 0;
+    f.inject = [&](cm::Session& session, std::uint64_t tick, double t) {
+      if (tick == 0) return;  // the receiver's clock starts with the first good sample
+      ++injected;
+      const Vec3 far(30.0, 30.0, 1.5);
+      auto st = cm::testing::state(1, tick, t, far, far);
+      st.topic_id = 2;  // agent 1's state on agent 2's topic
+      session.on_state(st);
+      st = cm::testing::state(99, tick, t, far, far);  // no such agent
+      session.on_state(st);
+      st = cm::testing::state(3, tick, t, Vec3(std::nan(""), 0.0, 1.5), far);
+      session.on_state(st);
+      st = cm::testing::state(3, tick, t, Vec3(0.0, 1e7, 1.5), far);
+      session.on_state(st);
+      st = cm::testing::state(3, tick, t + 100.0, far, far);
+      session.on_state(st);
+      st = cm::testing::state(3, tick, std::max(0.0, t - 100.0), far, far);
+      if (t > 10.0) session.on_state(st);  // only "far in the past" once time has passed
+    };
+    fly(s, f);
+    using R = continuum::SampleReject;
+    ASSERT_GT(injected, 100u);
+    EXPECT_EQ(s.rejected().count(R::kWrongId), injected);
+    EXPECT_EQ(s.rejected().count(R::kUnknownId), injected);
+    EXPECT_EQ(s.rejected().count(R::kNotFinite), injected);
+    EXPECT_EQ(s.rejected().count(R::kOutOfRange), injected);
+    EXPECT_EQ(s.rejected().count(R::kFuture), injected);
+    EXPECT_EQ(s.rejected().count(R::kTooOld), 0u);  // the flight is 5 s long
+    EXPECT_FALSE(s.bad_input().has_value());
+    const auto v = s.finish(false, false);
+    EXPECT_EQ(v.exit_code, 0) << v.reason;
+    const auto j = s.summary_json(v);
+    EXPECT_EQ(j["rejected_states"]["wrong_id"], injected);
+    EXPECT_EQ(j["rejected_states"]["total"], 5 * injected);
+    EXPECT_NE(s.summary_text(v).find("rejected states: not_finite"), std::string::npos);
+  }
+}
+
+TEST(Session, AStateFarInThePastIsRejected) {
+  const auto cfg = cm::testing::team_config();
+  cm::Session s(cfg, {});
+  const Vec3 p(0.0, 0.0, 1.5);
+  s.on_state(cm::testing::state(1, 4000, 10.0, p, p));
+  s.on_state(cm::testing::state(2, 100, 10.0 - cfg.faults.samples.max_age_s - 0.1, p, p));
+  s.on_state(cm::testing::state(2, 3999, 9.99, p, p));
+  EXPECT_EQ(s.rejected().count(continuum::SampleReject::kTooOld), 1u);
+  EXPECT_EQ(s.rejected().total(), 1u);
+}
+
 TEST(Session, WithoutGroundTruthTheEstimatesAreJudged) {
   cm::SessionOptions opt;
   opt.truth_wait_s = 0.5;

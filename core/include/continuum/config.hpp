@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "continuum/control_params.hpp"
+#include "continuum/fault_params.hpp"
 #include "continuum/sim_params.hpp"
 #include "continuum/yaml_node.hpp"
 
@@ -62,6 +63,7 @@ struct TeamConfig {
   PlanSpec plan;
   SimulationParams sim;
   ControlParams control;
+  FaultParams faults;  ///< the `faults` section: what receivers reject (docs/reliability.md)
   /// Hash of the canonical (post-override) configuration; teammates compare it.
   std::uint64_t fingerprint = 0;
 

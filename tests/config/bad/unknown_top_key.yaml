@@ -13,4 +13,4 @@ plan:
   waypoints:
     - {scale: 1.0}
     - {scale: 0.788}
-faults: {}
+failures: {}

@@ -19,14 +19,22 @@ namespace continuum::monitor {
 /// One agent's published state (AgentState without DDS).
 struct StateFrame {
   int id = 0;
+  int topic_id = 0;  ///< agent whose topic carried it (0: not known, taken as `id`)
   std::uint64_t tick = 0;
   double stamp_s = 0.0;
   FlightMode mode = FlightMode::kIdle;
   Vec3 position_m = Vec3::Zero();
+  Vec3 velocity_m_s = Vec3::Zero();
   Vec3 desired_position_m = Vec3::Zero();
   Vec3 global_desired_m = Vec3::Zero();
   bool mission_complete = false;
   std::uint64_t config_fingerprint = 0;
+  // What the agent reports of the faults it met (AgentState, cumulative).
+  bool using_fallback = false;  ///< a local follower flying its global position
+  std::uint32_t mocap_gaps = 0;
+  std::uint32_t stale_neighbor_events = 0;
+  std::uint32_t link_lost = 0;
+  std::uint32_t rejected_samples = 0;
 };
 
 /// The simulator's ground truth of one tick (GroundTruth without DDS).
@@ -57,6 +65,12 @@ class SampleAssembler {
   void add_truth(const TruthFrame& f);
   /// Frames from agents not in the team are counted and ignored.
   void add_state(const StateFrame& f);
+
+  /// The agent's process died (liveliness lost): from now on a tick is
+  /// complete without its state, which is held at its last one (positions
+  /// still come from the ground truth, which shows the vehicle falling).
+  void mark_lost(int id);
+  const std::set<int>& lost() const { return lost_; }
 
   /// Complete samples in tick order since the last call.
   std::vector<Sample> take_ready();
@@ -97,6 +111,8 @@ class SampleAssembler {
   std::vector<Sample> ready_;
   std::optional<std::uint64_t> last_emitted_;
   std::optional<TruthFrame> latest_truth_;
+  std::set<int> lost_;
+  std::map<int, StateFrame> last_state_;
   std::size_t dropped_ = 0, foreign_ = 0, ignored_truth_ = 0;
 };
 

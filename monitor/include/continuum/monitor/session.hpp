@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
 #include <string>
 
 #include <nlohmann/json.hpp>
@@ -19,6 +20,7 @@
 #include "continuum/monitor/evaluator.hpp"
 #include "continuum/monitor/judge.hpp"
 #include "continuum/monitor/report.hpp"
+#include "continuum/sample_check.hpp"
 
 namespace continuum::monitor {
 
@@ -43,8 +45,16 @@ class Session {
   /// std::runtime_error (log or sidecar cannot be written).
   Session(const TeamConfig& cfg, SessionOptions opt);
 
+  /// States failing check_state are counted (rejected()) and go no further.
+  /// The clock they are judged against is the newest simulated time accepted
+  /// so far from any source (ground truth or a state).
   void on_state(const StateFrame& f);
   void on_truth(const TruthFrame& f);
+  const RejectCounts& rejected() const { return rejected_; }
+  /// Agent `id`'s process died (its state writer's liveliness was lost): the
+  /// flight goes on being judged without its states, the flight ends when the
+  /// others are done, and the verdict cannot be "held".
+  void on_agent_lost(int id);
   void on_mission(const MissionFrame& f);
   /// Evaluates, judges and logs every sample completed so far. Until the
   /// mission start is known, samples wait in a backlog (so a MissionCommand
@@ -89,6 +99,19 @@ class Session {
   std::optional<Evaluation> latest_;
   std::map<int, LiveAgent> live_;
   std::optional<std::string> bad_input_;
+  std::set<int> team_ids_;
+  RejectCounts rejected_;
+  std::optional<double> clock_s_;
+  std::map<int, double> lost_at_;
+  /// Per agent, from its states: what the faults did (summary "faults").
+  struct AgentFaults {
+    std::uint64_t fallback_states = 0;       ///< states with using_fallback
+    std::optional<double> first_fallback_s;  ///< stamp of the first
+    std::optional<double> last_fallback_s;   ///< stamp of the last
+    std::uint32_t mocap_gaps = 0, stale_neighbor_events = 0, link_lost = 0, rejected = 0;
+    std::optional<double> failsafe_at_s;
+  };
+  std::map<int, AgentFaults> faults_;  ///< agent -> the monitor's clock when it was lost
   bool flight_ended_ = false;
   bool interrupted_ = false, timed_out_ = false;
 };
