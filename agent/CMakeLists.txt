@@ -4,6 +4,7 @@ add_library(continuum_agentlib
   src/estimator.cpp
   src/flight_stack.cpp
   src/guidance.cpp
+  src/link_channel.cpp
   src/mixer.cpp
   src/mode_machine.cpp
   src/position_controller.cpp)

@@ -50,6 +50,8 @@ class ClosedLoop {
 
   /// Whether a state from `from` reaches `to` (default: always), to silence links.
   std::function<bool(int from, int to)> link = [](int, int) { return true; };
+  /// Whether vehicle `id`'s mocap fixes delivered at time t reach it (default: always).
+  std::function<bool(int id, double t_s)> mocap_ok = [](int, double) { return true; };
 
   sim::World& world() { return *world_; }
   agent::FlightStack& stack(int id) { return stacks_.at(id); }
@@ -63,7 +65,8 @@ class ClosedLoop {
   void step() {
     for (auto& [id, s] : stacks_) {
       const sim::SensorFrame& f = world_->sensors(id);
-      for (const MocapSample& m : f.mocap) s.on_mocap(m);
+      if (mocap_ok(id, f.time_s))
+        for (const MocapSample& m : f.mocap) s.on_mocap(m);
       s.on_attitude(f.attitude);
       world_->set_command(id, s.update(f.time_s, f.imu));
     }

@@ -4,5 +4,5 @@ target_link_libraries(continuum_agent_node PUBLIC continuum_agentlib continuum_d
 target_compile_options(continuum_agent_node PRIVATE ${CONTINUUM_WARNINGS})
 
 add_executable(continuum-agent main.cpp)
-target_link_libraries(continuum-agent PRIVATE continuum_agent_node CLI11::CLI11)
+target_link_libraries(continuum-agent PRIVATE continuum_agent_node CLI11::CLI11 nlohmann_json::nlohmann_json)
 target_compile_options(continuum-agent PRIVATE ${CONTINUUM_WARNINGS})

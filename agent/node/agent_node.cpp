@@ -1,5 +1,6 @@
 #include "agent_node.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 
@@ -16,42 +17,46 @@ using Clock = std::chrono::steady_clock;
 AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cfg,
                      const AgentNodeOptions& opt)
     : id_(id), cfg_(cfg), opt_(opt), stack_(id, cfg), participant_(participant) {
+  for (const AgentSpec& a : cfg.agents) team_ids_.insert(a.id);
+  // Liveliness on everything this agent writes: the simulator and teammates
+  // learn that it died within one lease, not the 20 s participant lease.
+  const dds::Watch offered{0.0, cfg.faults.liveliness_lease_s, {}, {}};
   command_ = std::make_unique<dds::Writer<msg::MotorCommand, msg::MotorCommandPubSubType>>(
-      participant_, dds::topics::command(id), dds::Qos::kStream);
+      participant_, dds::topics::command(id), dds::Qos::kStream, offered);
   state_ = std::make_unique<dds::Writer<msg::AgentState, msg::AgentStatePubSubType>>(
-      participant_, dds::topics::state(id), dds::Qos::kLossless);
+      participant_, dds::topics::state(id), dds::Qos::kLossless, offered);
   // In-neighbours only, one reader per neighbour topic: local communication is
   // enforced by what this process subscribes to, not by filtering.
   const AgentSpec& me = cfg.agent(id);
   if (me.role == Role::kFollower && cfg.team.follower_mode == FollowerMode::kLocal) {
     for (int j : me.neighbors) {
       pending_[j];
+      links_.emplace(j, LinkChannel(cfg.faults.neighbor_link, cfg.sim.seed, j, id));
       neighbors_.push_back(
           std::make_unique<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>(
               participant_, dds::topics::state(j), dds::Qos::kLossless,
-              [this, j](const msg::AgentState& s) {
-                NeighborState n;
-                n.id = j;
-                n.stamp_s = s.stamp_s();
-                n.position_m = dds::from_msg(s.position_m());
-                n.velocity_m_s = dds::from_msg(s.velocity_m_s());
-                n.mode = static_cast<FlightMode>(s.mode());
-                std::lock_guard<std::mutex> lock(mutex_);
-                pending_[j].emplace_back(s.tick(), n);
-                latest_tick_[j] = s.tick();
-                cv_.notify_all();
-              }));
+              [this, j](const msg::AgentState& s) { on_neighbor_sample(j, s); },
+              dds::Watch{0.0, cfg.faults.liveliness_lease_s, {}, [this, j](bool alive) {
+                           std::lock_guard<std::mutex> lock(mutex_);
+                           if (alive)
+                             dead_neighbors_.erase(j);
+                           else
+                             dead_neighbors_.insert(j);
+                           cv_.notify_all();
+                         }}));
     }
   }
   mission_ = std::make_unique<dds::Reader<msg::MissionCommand, msg::MissionCommandPubSubType>>(
       participant_, dds::topics::mission(), dds::Qos::kLatched,
       [this](const msg::MissionCommand& c) {
         std::lock_guard<std::mutex> lock(mutex_);
+        check_fingerprint(c.config_fingerprint(), "the MissionCommand");
         mission_cmd_ = c;
         cv_.notify_all();
       });
   sensors_ = std::make_unique<dds::Reader<msg::SensorFrame, msg::SensorFramePubSubType>>(
-      participant_, dds::topics::sensors(id), dds::Qos::kStream, [this](const msg::SensorFrame& f) {
+      participant_, dds::topics::sensors(id), dds::Qos::kStream,
+      [this](const msg::SensorFrame& f) {
         frames_seen_.fetch_add(1);
         {
           std::lock_guard<std::mutex> lock(mutex_);
@@ -67,7 +72,12 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
           }
         }
         handle(f);
-      });
+      },
+      dds::Watch{0.0, cfg.faults.liveliness_lease_s, {}, [this](bool alive) {
+                   std::lock_guard<std::mutex> lock(mutex_);
+                   sim_lost_at_ = alive ? std::nullopt : std::optional(Clock::now());
+                   cv_.notify_all();
+                 }});
 }
 
 AgentNode::~AgentNode() {
@@ -76,24 +86,153 @@ AgentNode::~AgentNode() {
   neighbors_.clear();
 }
 
-void AgentNode::feed_neighbors(std::uint64_t up_to_tick, std::unique_lock<std::mutex>& lock) {
+namespace {
+
+std::string hex(std::uint64_t v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "0x%016llx", static_cast<unsigned long long>(v));
+  return buf;
+}
+
+StateSample to_sample(const msg::AgentState& s) {
+  StateSample out;
+  out.id = s.id();
+  out.stamp_s = s.stamp_s();
+  out.mode = s.mode();
+  out.position_m = dds::from_msg(s.position_m());
+  out.velocity_m_s = dds::from_msg(s.velocity_m_s());
+  out.desired_position_m = dds::from_msg(s.desired_position_m());
+  out.global_desired_m = dds::from_msg(s.global_desired_m());
+  return out;
+}
+
+}  // namespace
+
+void AgentNode::reject_state(int j, SampleReject r, int claimed_id) {
+  // The first of each reason is worth a line; the counts say the rest.
+  if (state_rejects_.count(r) == 0)
+    std::fprintf(stderr,
+                 "continuum-agent %d: rejected a state on %s (id field %d): %s; counting "
+                 "further ones\n",
+                 id_, dds::topics::state(j).c_str(), claimed_id, to_string(r));
+  state_rejects_.add(r);
+}
+
+void AgentNode::check_fingerprint(std::uint64_t theirs, const std::string& who) {
+  // 0 is "not sent" (a tool that does not know the config), as in the monitor.
+  if (theirs == 0 || theirs == cfg_.fingerprint || mismatch_) return;
+  if (took_off_) {
+    // Airborne, refusing would drop the vehicle: say so once and fly on.
+    if (!late_mismatch_reported_)
+      std::fprintf(stderr, "continuum-agent %d: %s carries configuration fingerprint %s, not %s\n",
+                   id_, who.c_str(), hex(theirs).c_str(), hex(cfg_.fingerprint).c_str());
+    late_mismatch_reported_ = true;
+    return;
+  }
+  mismatch_ = "configuration mismatch: this agent loaded " + cfg_.file + " (fingerprint " +
+              hex(cfg_.fingerprint) + "), " + who + " carries fingerprint " + hex(theirs) +
+              " (a different --config file or --set); refusing the mission";
+  cv_.notify_all();
+}
+
+std::optional<std::string> AgentNode::config_mismatch() const {
+  std::lock_guard<std::mutex> lock(const_cast<std::mutex&>(mutex_));
+  return mismatch_;
+}
+
+std::uint64_t AgentNode::link_offered() const {
+  std::lock_guard<std::mutex> lock(const_cast<std::mutex&>(mutex_));
+  std::uint64_t n = 0;
+  for (const auto& [j, l] : links_) n += l.offered();
+  return n;
+}
+
+std::uint64_t AgentNode::link_lost() const {
+  std::lock_guard<std::mutex> lock(const_cast<std::mutex&>(mutex_));
+  std::uint64_t n = 0;
+  for (const auto& [j, l] : links_) n += l.lost();
+  return n;
+}
+
+RejectCounts AgentNode::rejected_states() const {
+  std::lock_guard<std::mutex> lock(const_cast<std::mutex&>(mutex_));
+  return state_rejects_;
+}
+
+void AgentNode::on_neighbor_sample(int j, const msg::AgentState& s) {
+  const StateSample sample = to_sample(s);
+  std::lock_guard<std::mutex> lock(mutex_);
+  // Identity and numbers here; time when the sample is handed to the stack,
+  // against the tick's simulated time (the receive thread has no clock that
+  // would keep a lockstep run repeatable).
+  if (auto r = check_state(sample, j, team_ids_, cfg_.faults.samples, std::nullopt)) {
+    reject_state(j, *r, sample.id);
+    return;
+  }
+  check_fingerprint(s.config_fingerprint(), "agent " + std::to_string(j));
+  dead_neighbors_.erase(j);
+  // Received, so the lockstep wait for this tick is over either way; the
+  // impaired link then decides whether the stack ever sees it.
+  latest_tick_[j] = s.tick();
+  cv_.notify_all();
+  LinkChannel& link = links_.at(j);
+  if (!link.keep(sample.stamp_s)) return;
+  release_[j].push_back(link.release_time(sample.stamp_s));
+  NeighborState n;
+  n.id = j;
+  n.stamp_s = sample.stamp_s;
+  n.position_m = sample.position_m;
+  n.velocity_m_s = sample.velocity_m_s;
+  n.mode = static_cast<FlightMode>(sample.mode);
+  pending_[j].emplace_back(s.tick(), n);
+}
+
+void AgentNode::feed_neighbors(std::uint64_t up_to_tick, double now_s,
+                               std::unique_lock<std::mutex>& lock) {
   if (opt_.lockstep && !pending_.empty()) {
     // Deterministic lockstep: every in-neighbour's state of the last state tick
     // before this one must be in before the setpoint is formed.
     const auto deadline = Clock::now() + std::chrono::duration<double>(opt_.neighbor_wait_s);
     auto have_all = [&] {
       for (const auto& [j, q] : pending_) {
+        // A teammate that died sends nothing more: waiting for it would only
+        // slow the team; its state goes stale and the stack falls back.
+        if (dead_neighbors_.count(j)) continue;
         auto it = latest_tick_.find(j);
         if (it == latest_tick_.end() || it->second < up_to_tick) return false;
       }
       return true;
     };
-    if (!cv_.wait_until(lock, deadline, have_all)) ++neighbor_timeouts_;
+    if (!cv_.wait_until(lock, deadline, have_all)) {
+      ++neighbor_timeouts_;
+      // Silent for the whole wait: treated as dead until it is heard again,
+      // so the team is not slowed by a teammate that will never answer
+      // (DDS liveliness says so sooner, when it reports the loss).
+      for (const auto& [j, q] : pending_) {
+        auto it = latest_tick_.find(j);
+        if (it == latest_tick_.end() || it->second < up_to_tick) dead_neighbors_.insert(j);
+      }
+    }
   }
   for (auto& [j, q] : pending_) {
+    std::deque<double>& release = release_[j];
+    // In arrival order, as a serial radio link delivers: a delayed sample
+    // holds back the ones behind it.
     while (!q.empty() && (!opt_.lockstep || q.front().first <= up_to_tick)) {
-      stack_.on_neighbor(q.front().second);
+      const NeighborState& n = q.front().second;
+      StateSample time_only;
+      time_only.id = j;
+      time_only.stamp_s = n.stamp_s;
+      // Judged before the link's delay: a future stamp would otherwise hold
+      // the queue (and pin NeighborTable, which drops anything older).
+      if (auto r = check_state(time_only, j, team_ids_, cfg_.faults.samples, now_s)) {
+        reject_state(j, *r, j);
+      } else {
+        if (release.front() > now_s) break;
+        stack_.on_neighbor(n);
+      }
       q.pop_front();
+      release.pop_front();
     }
   }
 }
@@ -106,7 +245,7 @@ void AgentNode::step(const msg::SensorFrame& f) {
     // it happened to arrive in, so no tick is answered before it is here.
     while (opt_.lockstep && !mission_cmd_ && !stop_->load())
       cv_.wait_for(lock, std::chrono::milliseconds(50));
-    if (mission_cmd_) {
+    if (mission_cmd_ && !mismatch_) {
       const msg::MissionCommand& m = *mission_cmd_;
       if (!started_mission_) {
         stack_.start_mission(m.mission_start_time_s());
@@ -124,12 +263,11 @@ void AgentNode::step(const msg::SensorFrame& f) {
     if (f.tick() > 0) {
       const double rate = cfg_.sim.control_rate_hz;
       const double state_rate = cfg_.control.mocap_rate_hz;
-      feed_neighbors(last_state_tick(f.tick() - 1, rate, state_rate), lock);
+      feed_neighbors(last_state_tick(f.tick() - 1, rate, state_rate), t, lock);
     }
   }
-  for (int i = 0; i < f.mocap_count(); ++i) stack_.on_mocap(dds::from_msg(f.mocap()[i]));
-  stack_.on_attitude(dds::attitude_from_msg(f));
-  const MotorCommand cmd = stack_.update(t, dds::imu_from_msg(f));
+  take_sensors(f);
+  const MotorCommand cmd = stack_.update(t, last_imu_);
   // The state goes out before the command: the simulator starts the next tick
   // only after every command, so neighbours' states of tick k precede tick k+1.
   const bool state_tick =
@@ -139,9 +277,37 @@ void AgentNode::step(const msg::SensorFrame& f) {
   msg::MotorCommand out = dds::to_msg(f.tick(), cmd);
   // Only on a state tick: the monitor must get the state saying "complete"
   // before the simulator stops.
-  done_ = done_ || (state_tick && stack_.mission_complete());
-  out.flight_done(done_);
+  done_ = done_.load() || (state_tick && stack_.mission_complete());
+  out.flight_done(done_.load());
   command_->write(out);
+}
+
+void AgentNode::take_sensors(const msg::SensorFrame& f) {
+  const double t = f.time_s();
+  const int n = std::min<int>(f.mocap_count(), static_cast<int>(f.mocap().size()));
+  if (f.mocap_count() > f.mocap().size()) sensor_rejects_.add(SampleReject::kOutOfRange);
+  for (int i = 0; i < n; ++i) {
+    const MocapSample m = dds::from_msg(f.mocap()[i]);
+    if (auto r = check_mocap(m, cfg_.faults.samples, t))
+      sensor_rejects_.add(*r);
+    else
+      stack_.on_mocap(m);
+  }
+  // A bad attitude or IMU sample is replaced by the last good one: the
+  // controller runs every tick, and one held sample is what a dropped one costs.
+  const AttitudeEstimate a = dds::attitude_from_msg(f);
+  if (usable(a)) {
+    last_attitude_ = a;
+    stack_.on_attitude(a);
+  } else {
+    sensor_rejects_.add(SampleReject::kNotFinite);
+    if (last_attitude_) stack_.on_attitude(*last_attitude_);
+  }
+  const ImuSample imu = dds::imu_from_msg(f);
+  if (usable(imu))
+    last_imu_ = imu;
+  else
+    sensor_rejects_.add(SampleReject::kNotFinite);
 }
 
 void AgentNode::publish_state(std::uint64_t tick) {
@@ -159,6 +325,14 @@ void AgentNode::publish_state(std::uint64_t tick) {
   state_msg_.using_fallback(s.using_fallback);
   state_msg_.mission_complete(stack_.mission_complete());
   state_msg_.config_fingerprint(cfg_.fingerprint);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::uint64_t lost = 0;
+    for (const auto& [j, l] : links_) lost += l.lost();
+    state_msg_.link_lost(static_cast<std::uint32_t>(lost));
+    state_msg_.rejected_samples(
+        static_cast<std::uint32_t>(state_rejects_.total() + sensor_rejects_.total()));
+  }
   state_->write(state_msg_);
 }
 
@@ -168,7 +342,7 @@ void AgentNode::handle(const msg::SensorFrame& f) {
   // (the command may have been lost) but step the flight stack once.
   if (f.tick() == last_tick_) {
     msg::MotorCommand out = dds::to_msg(f.tick(), last_cmd_);
-    out.flight_done(done_);
+    out.flight_done(done_.load());
     command_->write(out);
     return;
   }
@@ -189,6 +363,22 @@ void AgentNode::run(const std::atomic<bool>& stop) {
     msg::SensorFrame f;
     {
       std::unique_lock<std::mutex> lock(mutex_);
+      if (mismatch_) break;
+      // The simulator died: frames stopped before this vehicle's flight was
+      // done (a live simulator sends a frame at least every 0.5 s, re-sending
+      // one that got no answer). Liveliness lost while still matched says so
+      // after one lease of silence; silence alone after four (Fast DDS 2.9.1
+      // was seen to report a live simulator's liveliness as lost).
+      if (frames_seen_.load() > 0 && !done_) {
+        const auto silent = Clock::now() - last_frame;
+        const auto lease = std::chrono::duration<double>(cfg_.faults.liveliness_lease_s);
+        const bool by_liveliness = sim_lost_at_ && sensors_->matched() > 0 && silent > lease;
+        if (by_liveliness || silent > 4.0 * lease) {
+          sim_silent_s_ = std::chrono::duration<double>(silent).count();
+          sim_lost_ = true;
+          break;
+        }
+      }
       if (!cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return !frames_.empty(); })) {
         if (frames_seen_.load() != seen) {
           seen = frames_seen_.load();
@@ -202,8 +392,16 @@ void AgentNode::run(const std::atomic<bool>& stop) {
       f = frames_.front();
       frames_.pop_front();
     }
-    last_frame = Clock::now();
     handle(f);
+    // After the step: it may have waited (bounded) for in-neighbours while
+    // the simulator went on sending frames.
+    last_frame = Clock::now();
+    seen = frames_seen_.load();
+  }
+  if (sim_lost_) {
+    // Nothing ticks any more; on a real vehicle this is the onboard failsafe.
+    std::lock_guard<std::mutex> step_lock(step_mutex_);
+    stack_.failsafe();
   }
   std::lock_guard<std::mutex> lock(mutex_);
   running_ = false;

@@ -4,17 +4,22 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <deque>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <optional>
+#include <set>
+#include <string>
 
 #include "continuum.h"
 #include "continuum/agent/flight_stack.hpp"
+#include "continuum/agent/link_channel.hpp"
 #include "continuum/config.hpp"
 #include "continuum/dds/dds.hpp"
+#include "continuum/sample_check.hpp"
 #include "continuumPubSubTypes.h"
 
 namespace continuum::agent {
@@ -38,12 +43,29 @@ class AgentNode {
 
   const FlightStack& stack() const { return stack_; }
   std::uint64_t neighbor_waits_timed_out() const { return neighbor_timeouts_; }
+  /// In-neighbour states rejected by check_state (never given to the stack).
+  RejectCounts rejected_states() const;
+  /// Mocap fixes, IMU samples and attitude estimates of the sensor frames rejected.
+  const RejectCounts& rejected_sensors() const { return sensor_rejects_; }
+  /// Set when a teammate or the MissionCommand carries another configuration
+  /// fingerprint: the agent then refuses the mission and run() returns.
+  std::optional<std::string> config_mismatch() const;
+  /// In-neighbour states offered to / lost by the impaired link (faults.neighbor_link).
+  std::uint64_t link_offered() const;
+  std::uint64_t link_lost() const;
+  /// run() returned because the simulator's liveliness was lost mid-run.
+  bool sim_lost() const { return sim_lost_; }
+  double sim_silent_s() const { return sim_silent_s_; }  ///< wall time without a frame then
 
  private:
   void handle(const msg::SensorFrame& f);  ///< dedupe, then step; serialised
   void step(const msg::SensorFrame& f);
-  void feed_neighbors(std::uint64_t up_to_tick, std::unique_lock<std::mutex>& lock);
+  void feed_neighbors(std::uint64_t up_to_tick, double now_s, std::unique_lock<std::mutex>& lock);
   void publish_state(std::uint64_t tick);
+  void on_neighbor_sample(int j, const msg::AgentState& s);              ///< DDS thread
+  void reject_state(int j, SampleReject r, int claimed_id);              ///< under mutex_
+  void check_fingerprint(std::uint64_t theirs, const std::string& who);  ///< under mutex_
+  void take_sensors(const msg::SensorFrame& f);  ///< validated mocap, attitude, IMU
 
   int id_;
   const TeamConfig& cfg_;
@@ -73,9 +95,24 @@ class AgentNode {
   std::uint64_t last_tick_ = ~0ull;
   std::uint64_t neighbor_timeouts_ = 0;
   MotorCommand last_cmd_{};
-  bool done_ = false;  ///< flight_done sent
+  std::atomic<bool> done_{false};  ///< flight_done sent (read by run() too)
   const std::atomic<bool>* stop_ = nullptr;
   msg::AgentState state_msg_;
+
+  std::set<int> team_ids_;
+  RejectCounts state_rejects_;           ///< under mutex_
+  RejectCounts sensor_rejects_;          ///< step thread (step_mutex_)
+  std::optional<std::string> mismatch_;  ///< under mutex_
+  bool late_mismatch_reported_ = false;
+  std::map<int, LinkChannel> links_;  ///< under mutex_: per in-neighbour
+  /// Per in-neighbour: simulated time from which each pending state may be used.
+  std::map<int, std::deque<double>> release_;
+  std::set<int> dead_neighbors_;  ///< under mutex_: in-neighbours whose liveliness is lost
+  std::optional<std::chrono::steady_clock::time_point> sim_lost_at_;  ///< under mutex_
+  std::atomic<bool> sim_lost_{false};
+  double sim_silent_s_ = 0.0;
+  ImuSample last_imu_{};
+  std::optional<AttitudeEstimate> last_attitude_;
 };
 
 }  // namespace continuum::agent

@@ -2,6 +2,8 @@
 #include <CLI/CLI.hpp>
 #include <csignal>
 #include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "agent_node.hpp"
 #include "continuum/config.hpp"
@@ -27,6 +29,10 @@ int main(int argc, char** argv) {
   app.add_option("--set", overrides, "override a config value: key.path=value (repeatable)");
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_flag("--realtime", realtime, "do not wait for in-neighbour states (real-time clock)");
+  std::string stats_file;
+  app.add_option("--stats-file", stats_file,
+                 "write this agent's statistics (JSON: samples rejected per reason, neighbour "
+                 "waits, mocap gaps, final mode) here at exit");
   app.add_option("--exit-after-silence", opt.sim_silence_s,
                  "exit when no sensor frame arrived for this long (s); 0: never")
       ->check(CLI::NonNegativeNumber);
@@ -55,6 +61,46 @@ int main(int argc, char** argv) {
     continuum::dds::Participant participant(domain, "continuum-agent-" + std::to_string(id));
     continuum::agent::AgentNode node(participant, id, cfg, opt);
     node.run(g_stop);
+    const auto states = node.rejected_states();
+    const auto& sensors = node.rejected_sensors();
+    if (!stats_file.empty()) {
+      nlohmann::json j;
+      j["id"] = id;
+      j["mode"] = continuum::to_string(node.stack().mode());
+      j["neighbor_waits_timed_out"] = node.neighbor_waits_timed_out();
+      j["mocap_gaps"] = node.stack().status().mocap_gaps;
+      j["stale_neighbor_events"] = node.stack().status().stale_neighbor_events;
+      for (std::size_t i = 0; i < continuum::kSampleRejectCount; ++i) {
+        const auto r = static_cast<continuum::SampleReject>(i);
+        j["rejected"]["neighbor_state"][continuum::to_string(r)] = states.count(r);
+        j["rejected"]["sensors"][continuum::to_string(r)] = sensors.count(r);
+      }
+      j["sim_lost"] = node.sim_lost();
+      j["neighbor_link"] = {{"offered", node.link_offered()}, {"lost", node.link_lost()}};
+      j["config_mismatch"] = node.config_mismatch() ? nlohmann::json(*node.config_mismatch())
+                                                    : nlohmann::json(nullptr);
+      std::ofstream out(stats_file);
+      out << j.dump(2) << "\n";
+      if (!out)
+        std::fprintf(stderr, "continuum-agent %d: cannot write %s\n", id, stats_file.c_str());
+    }
+    if (states.total() + sensors.total() > 0)
+      std::fprintf(stderr,
+                   "continuum-agent %d: rejected neighbour states: %s; sensor samples: %s\n", id,
+                   states.describe().c_str(), sensors.describe().c_str());
+    if (node.sim_lost()) {
+      std::fprintf(
+          stderr,
+          "continuum-agent %d: the simulator was lost (no sensor frame for %.3f s) in mode "
+          "%s at t = %.3f s: failsafe, exiting\n",
+          id, node.sim_silent_s(), continuum::to_string(node.stack().mode()),
+          node.stack().status().stamp_s);
+      return 3;
+    }
+    if (auto m = node.config_mismatch()) {
+      std::fprintf(stderr, "continuum-agent %d: %s\n", id, m->c_str());
+      return 2;
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "continuum-agent %d: %s\n", id, e.what());
     return 1;

@@ -19,6 +19,7 @@ double ramp(double t_s) { return std::clamp(t_s / kDescentRampS, 0.0, 1.0); }
 
 FlightStack::FlightStack(int id, const TeamConfig& cfg)
     : cp_(cfg.control),
+      mocap_loss_land_s_(cfg.faults.mocap_loss_land_s),
       vehicle_(cfg.sim.vehicle),
       altitude_m_(cfg.team.altitude_m),
       nominal_dt_s_(1.0 / cfg.sim.control_rate_hz),
@@ -151,6 +152,15 @@ MotorCommand FlightStack::update(double t_s, const ImuSample& imu) {
   const double mocap_age = estimator_->has_mocap() ? t_s - estimator_->last_mocap_stamp_s()
                                                    : std::numeric_limits<double>::infinity();
 
+  // Mocap lost for longer than the estimator can bridge: nothing tells the
+  // vehicle where it is, so it stops flying the plan and comes down level.
+  const FlightMode before = modes_.mode();
+  const bool flying = (before == FlightMode::kTakeoff && takeoff_started_) ||
+                      before == FlightMode::kHold || before == FlightMode::kMission ||
+                      before == FlightMode::kLand;
+  if (flying && mocap_age > mocap_loss_land_s_ && modes_.command(Command::kFailsafe, t_s))
+    status_.mocap_lost = true;
+
   // Entry actions of modes that commands changed since the last tick.
   if (modes_.mode() != entered_) enter_mode(modes_.mode(), t_s, est);
 
@@ -173,6 +183,13 @@ MotorCommand FlightStack::update(double t_s, const ImuSample& imu) {
       break;
     case FlightMode::kFailsafe:
       in.touchdown = touchdown(t_s, dt, est, cp_.failsafe_descent_m_s);
+      // Without a fix the land detector cannot see the ground: the open-loop
+      // descent is declared landed once it has had time to come down from well
+      // above the flight altitude (motors off rather than pushing forever).
+      if (mocap_age > cp_.mocap_reset_s &&
+          t_s - modes_.mode_since_s() >
+              (1.5 * altitude_m_ + 0.5) / cp_.failsafe_descent_m_s + kDescentRampS)
+        in.touchdown = true;
       break;
     case FlightMode::kIdle:
     case FlightMode::kHold:

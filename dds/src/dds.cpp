@@ -38,6 +38,12 @@ namespace {
 template <class EndpointQos>
 void apply_preset(EndpointQos& q, Qos qos, int keep_all_samples) {
   q.reliability().kind = fdds::RELIABLE_RELIABILITY_QOS;
+  // No data-sharing: with it, a peer killed (kill -9) while notifying this
+  // process leaves a shared interprocess mutex locked, and Fast DDS 2.9.1
+  // aborts the survivor ("Interprocess mutex timeout when locking. Possible
+  // deadlock: owner died without unlocking?"), seen on the simulator when an
+  // agent was killed mid-flight. The SHM transport still carries the data.
+  q.data_sharing().off();
   switch (qos) {
     case Qos::kStream:
       q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
@@ -55,19 +61,35 @@ void apply_preset(EndpointQos& q, Qos qos, int keep_all_samples) {
       q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
       q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
       q.history().depth = 1;
-      // Seen here: a late-joining reader never got the transient-local sample
-      // over data-sharing; the regular (SHM/UDP) path delivers history reliably.
-      q.data_sharing().off();
+      // (Also seen here: a late-joining reader never got the transient-local
+      // sample over data-sharing.)
       break;
+  }
+}
+
+eprosima::fastrtps::Duration_t duration(double s) {
+  const auto sec = static_cast<std::int32_t>(s);
+  return eprosima::fastrtps::Duration_t(sec, static_cast<std::uint32_t>((s - sec) * 1e9));
+}
+
+template <class EndpointQos>
+void apply_watch(EndpointQos& q, const Watch& w) {
+  if (w.deadline_s > 0.0) q.deadline().period = duration(w.deadline_s);
+  if (w.lease_s > 0.0) {
+    q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
+    q.liveliness().lease_duration = duration(w.lease_s);
   }
 }
 
 }  // namespace
 
-fdds::DataWriterQos writer_qos(const Participant& p, Qos qos) {
+fdds::DataWriterQos writer_qos(const Participant& p, Qos qos, const Watch& watch) {
   fdds::DataWriterQos q;
   p.publisher()->get_default_datawriter_qos(q);
   apply_preset(q, qos, 512);
+  apply_watch(q, watch);
+  // Assert three times per lease, so one late announcement is not a loss.
+  if (watch.lease_s > 0.0) q.liveliness().announcement_period = duration(watch.lease_s / 3.0);
   q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(1, 0);
   q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
   // Fast heartbeats so a lost packet is repaired in about a tick, not in 3 s.
@@ -75,10 +97,11 @@ fdds::DataWriterQos writer_qos(const Participant& p, Qos qos) {
   return q;
 }
 
-fdds::DataReaderQos reader_qos(const Participant& p, Qos qos) {
+fdds::DataReaderQos reader_qos(const Participant& p, Qos qos, const Watch& watch) {
   fdds::DataReaderQos q;
   p.subscriber()->get_default_datareader_qos(q);
   apply_preset(q, qos, 4096);
+  apply_watch(q, watch);
   return q;
 }
 

@@ -126,7 +126,8 @@ int main(int argc, char** argv) {
 
   bool interrupted = false, timed_out = false;
   try {
-    cm::MonitorNode node(domain, session->evaluator().ids(), !no_truth);
+    cm::MonitorNode node(domain, session->evaluator().ids(), !no_truth,
+                         cfg.faults.liveliness_lease_s);
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     auto last_draw = start - live_period;
@@ -142,6 +143,7 @@ int main(int argc, char** argv) {
       for (const auto& m : in.missions) session->on_mission(m);
       for (const auto& t : in.truths) session->on_truth(t);
       for (const auto& s : in.states) session->on_state(s);
+      for (int id : node.take_lost()) session->on_agent_lost(id);
       session->process();
       const auto now = clock::now();
       if (session->bad_input()) break;

@@ -7,15 +7,28 @@ namespace continuum::monitor {
 
 namespace cdds = continuum::dds;
 
-MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth)
+MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth,
+                         double lease_s)
     : participant_(domain, "continuum-monitor") {
   // One reader per agent topic: per-vehicle topics are the design (topics.hpp).
   for (int id : ids) {
+    const std::size_t index = states_.size();
+    cdds::Watch watch;
+    watch.lease_s = lease_s;
+    watch.on_liveliness = [this, index](bool alive) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (alive)
+        lost_since_.erase(index);
+      else
+        lost_since_.emplace(index, std::chrono::steady_clock::now());
+    };
     states_.push_back(std::make_unique<StateReader>(
         participant_, cdds::topics::state(id), cdds::Qos::kLossless,
-        [this](const msg::AgentState& m) {
+        [this, id](const msg::AgentState& m) {
           StateFrame f;
           f.id = m.id();
+          f.topic_id = id;
+          f.velocity_m_s = cdds::from_msg(m.velocity_m_s());
           f.tick = m.tick();
           f.stamp_s = m.stamp_s();
           f.mode = static_cast<FlightMode>(m.mode());
@@ -24,12 +37,19 @@ MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe
           f.global_desired_m = cdds::from_msg(m.global_desired_m());
           f.mission_complete = m.mission_complete();
           f.config_fingerprint = m.config_fingerprint();
+          f.using_fallback = m.using_fallback();
+          f.mocap_gaps = m.mocap_gaps();
+          f.stale_neighbor_events = m.stale_neighbor_events();
+          f.link_lost = m.link_lost();
+          f.rejected_samples = m.rejected_samples();
           {
             std::lock_guard<std::mutex> lock(mutex_);
             inbox_.states.push_back(f);
           }
           cv_.notify_one();
-        }));
+        },
+        watch));
+    ids_.push_back(id);
   }
   if (subscribe_truth) {
     truth_ = std::make_unique<TruthReader>(participant_, cdds::topics::ground_truth(),
@@ -72,6 +92,21 @@ Inbox MonitorNode::take(std::chrono::milliseconds timeout) {
   cv_.wait_for(lock, timeout, [this] { return !inbox_.empty(); });
   Inbox out;
   std::swap(out, inbox_);
+  return out;
+}
+
+std::vector<int> MonitorNode::take_lost() {
+  std::vector<int> out;
+  std::lock_guard<std::mutex> lock(mutex_);
+  const auto now = std::chrono::steady_clock::now();
+  for (auto it = lost_since_.begin(); it != lost_since_.end();) {
+    if (now - it->second < std::chrono::milliseconds(100)) {
+      ++it;
+      continue;
+    }
+    if (states_[it->first]->matched() > 0) out.push_back(ids_[it->first]);
+    it = lost_since_.erase(it);
+  }
   return out;
 }
 

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <map>
 #include <memory>
 #include <mutex>
 #include <vector>
@@ -27,7 +28,8 @@ struct Inbox {
 class MonitorNode {
  public:
   /// subscribe_truth false: no ground-truth reader at all (--no-truth).
-  MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth);
+  /// lease_s: the agents' liveliness lease (faults.liveliness_lease).
+  MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth, double lease_s);
   MonitorNode(const MonitorNode&) = delete;
   MonitorNode& operator=(const MonitorNode&) = delete;
 
@@ -38,6 +40,10 @@ class MonitorNode {
   /// matched a writer: from now on no sample of the team is missed.
   bool all_matched() const;
 
+  /// Agents whose state writer lost its liveliness at least 100 ms ago while
+  /// still matched: their process died (an orderly exit unmatches at once).
+  std::vector<int> take_lost();
+
  private:
   using StateReader = continuum::dds::Reader<msg::AgentState, msg::AgentStatePubSubType>;
   using TruthReader = continuum::dds::Reader<msg::GroundTruth, msg::GroundTruthPubSubType>;
@@ -46,10 +52,12 @@ class MonitorNode {
   std::mutex mutex_;
   std::condition_variable cv_;
   Inbox inbox_;
+  std::map<std::size_t, std::chrono::steady_clock::time_point> lost_since_;  ///< reader index
   // Declared after the queue and before the readers: readers go first, the
   // participant last, and no callback outlives the queue.
   continuum::dds::Participant participant_;
   std::vector<std::unique_ptr<StateReader>> states_;
+  std::vector<int> ids_;  ///< agent of each state reader
   std::unique_ptr<TruthReader> truth_;
   std::unique_ptr<MissionReader> mission_;
 };

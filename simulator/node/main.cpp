@@ -73,6 +73,9 @@ int main(int argc, char** argv) {
   j["mode"] = opt.realtime ? "realtime" : "lockstep";
   for (const auto& [id, n] : s.mocap_lost) j["mocap_lost"][std::to_string(id)] = n;
   j["unresponsive"] = s.unresponsive;
+  j["lost_agents"] = nlohmann::json::object();
+  for (const auto& [id, t] : s.lost_agents) j["lost_agents"][std::to_string(id)] = t;
+  j["sensor_deadlines_missed"] = s.sensor_deadlines_missed;
   j["flight_done"] = s.flight_done;
   if (!s.roundtrip_us.empty()) {
     auto q = s.roundtrip_us;

@@ -22,6 +22,14 @@ std::vector<std::pair<int, Vec3>> initial_positions(const TeamConfig& cfg) {
 
 using Clock = std::chrono::steady_clock;
 
+// A vehicle whose agent has not answered for this many liveliness leases is
+// lost even if DDS did not say so: Fast DDS 2.9.1 was seen not to report a
+// killed agent's lost liveliness with five teammates on the domain. A live
+// agent answers a tick in milliseconds (the simulator re-sends the frame every
+// 0.5 s), but a follower may legitimately wait up to its neighbour wait (2 s,
+// continuum-agent's default) for a teammate that died: the limit is twice that.
+constexpr double kSilentLeases = 8.0;
+
 }  // namespace
 
 SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
@@ -33,8 +41,13 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
   for (std::size_t i = 0; i < cfg.agents.size(); ++i) {
     Vehicle v;
     v.id = cfg.agents[i].id;
+    // Liveliness lets the agents tell a dead simulator; the deadline (real time
+    // only: in lockstep simulated time is not wall time) counts late frames.
+    dds::Watch watch;
+    watch.lease_s = cfg.faults.liveliness_lease_s;
+    if (opt.realtime) watch.deadline_s = cfg.faults.deadline_periods / cfg.sim.control_rate_hz;
     v.sensors = std::make_unique<dds::Writer<msg::SensorFrame, msg::SensorFramePubSubType>>(
-        participant_, dds::topics::sensors(v.id), dds::Qos::kStream);
+        participant_, dds::topics::sensors(v.id), dds::Qos::kStream, watch);
     vehicles_.push_back(std::move(v));
   }
   // Readers last: their callbacks index vehicles_, which must not move any more.
@@ -42,7 +55,10 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
     vehicles_[i].command =
         std::make_unique<dds::Reader<msg::MotorCommand, msg::MotorCommandPubSubType>>(
             participant_, dds::topics::command(vehicles_[i].id), dds::Qos::kStream,
-            [this, i](const msg::MotorCommand& c) { on_command(i, c); });
+            [this, i](const msg::MotorCommand& c) { on_command(i, c); },
+            dds::Watch{0.0, cfg.faults.liveliness_lease_s, {}, [this, i](bool alive) {
+                         if (!alive) on_lost(i);
+                       }});
   }
   truth_ = std::make_unique<dds::Writer<msg::GroundTruth, msg::GroundTruthPubSubType>>(
       participant_, dds::topics::ground_truth(), dds::Qos::kLossless);
@@ -63,12 +79,55 @@ void SimNode::on_command(std::size_t index, const msg::MotorCommand& c) {
   std::lock_guard<std::mutex> lock(mutex_);
   Vehicle& v = vehicles_[index];
   // Duplicates (re-sent frames) and stale ticks are ignored: one answer per tick.
-  if (c.tick() != current_tick_ || v.answered_tick == c.tick()) return;
+  if (c.tick() != current_tick_ || v.answered_tick == c.tick() || v.lost) return;
   v.answered_tick = c.tick();
+  v.last_answer = Clock::now();
   v.last = dds::from_msg(c);
   v.done = c.flight_done();
   ++answers_;
   cv_.notify_all();
+}
+
+void SimNode::on_lost(std::size_t index) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Vehicle& v = vehicles_[index];
+  // Before the first tick a lost writer is a process that has not started
+  // properly; wait_for_team reports that. Once flying, it is dead for good.
+  if (v.lost || v.done || !started_.load()) return;
+  v.lost = true;
+  std::fprintf(stderr, "continuum-sim: agent %d: liveliness lost (%.3f s lease)\n", v.id,
+               cfg_.faults.liveliness_lease_s);
+  cv_.notify_all();
+}
+
+void SimNode::check_silent() {
+  const auto limit = std::chrono::duration<double>(kSilentLeases * cfg_.faults.liveliness_lease_s);
+  const auto now = Clock::now();
+  for (auto& v : vehicles_)
+    if (!v.lost && !v.done && v.answered_tick != current_tick_ && now - v.last_answer > limit) {
+      v.lost = true;
+      std::fprintf(stderr, "continuum-sim: agent %d silent for %.3f s\n", v.id,
+                   std::chrono::duration<double>(now - v.last_answer).count());
+    }
+}
+
+std::size_t SimNode::live_vehicles() const {
+  std::size_t n = 0;
+  for (const auto& v : vehicles_) n += v.lost ? 0 : 1;
+  return n;
+}
+
+void SimNode::cut_lost_vehicles() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  for (auto& v : vehicles_) {
+    if (!v.lost || v.motors_cut) continue;
+    v.motors_cut = true;
+    // What a vehicle whose flight computer died does: its ESCs stop, it falls.
+    world_.stop_motors(v.id);
+    stats_.lost_agents[v.id] = world_.time_s();
+    std::fprintf(stderr, "continuum-sim: agent %d lost at t = %.3f s: motors stopped\n", v.id,
+                 world_.time_s());
+  }
 }
 
 bool SimNode::wait_for_team(const std::atomic<bool>& stop) {
@@ -134,6 +193,11 @@ void SimNode::publish_truth() {
 
 bool SimNode::run(const std::atomic<bool>& stop) {
   if (!wait_for_team(stop)) return true;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (auto& v : vehicles_) v.last_answer = Clock::now();
+  }
+  started_.store(true);
   const double rate = cfg_.sim.control_rate_hz;
   const double state_rate = cfg_.control.mocap_rate_hz;  // states go out at the mocap rate
   const auto period = std::chrono::duration<double>(1.0 / rate);
@@ -155,22 +219,25 @@ bool SimNode::run(const std::atomic<bool>& stop) {
       const auto deadline = wall0 + std::chrono::duration_cast<Clock::duration>(period * (k + 1));
       cv_.wait_until(lock, deadline, [&] { return stop.load(); });
       for (auto& v : vehicles_)
-        if (v.answered_tick != k) ++stats_.late_commands;
+        if (v.answered_tick != k && !v.lost) ++stats_.late_commands;
+      check_silent();
     } else {
       // Lockstep: wait for every vehicle; re-send the frame now and then in
       // case a volatile reader matched just after the first write.
       const auto give_up = Clock::now() + std::chrono::duration<double>(opt_.lockstep_timeout_s);
-      while (answers_ < vehicles_.size() && !stop.load()) {
+      while (answers_ < live_vehicles() && !stop.load()) {
         if (cv_.wait_for(lock, std::chrono::milliseconds(500)) == std::cv_status::timeout) {
+          check_silent();
+          if (answers_ >= live_vehicles()) break;
           if (Clock::now() > give_up) break;
           lock.unlock();
           publish_sensors();
           lock.lock();
         }
       }
-      if (answers_ < vehicles_.size() && !stop.load()) {
+      if (answers_ < live_vehicles() && !stop.load()) {
         for (const auto& v : vehicles_)
-          if (v.answered_tick != k) stats_.unresponsive.push_back(v.id);
+          if (v.answered_tick != k && !v.lost) stats_.unresponsive.push_back(v.id);
         ok = false;
         break;
       }
@@ -182,9 +249,11 @@ bool SimNode::run(const std::atomic<bool>& stop) {
     bool all_done = true;
     for (const auto& v : vehicles_) {
       world_.set_command(v.id, v.last);
-      all_done = all_done && v.done;
+      // A lost vehicle cannot say it is done; the others finishing ends the flight.
+      all_done = all_done && (v.done || v.lost);
     }
     lock.unlock();
+    cut_lost_vehicles();
     if (all_done) {
       stats_.flight_done = true;
       break;
@@ -198,6 +267,7 @@ bool SimNode::run(const std::atomic<bool>& stop) {
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   stats_.sim_time_s = world_.time_s();
   stats_.contacts = world_.contacts().size();
+  for (const auto& v : vehicles_) stats_.sensor_deadlines_missed += v.sensors->deadlines_missed();
   stats_.crashes.clear();
   for (const auto& v : vehicles_) {
     if (world_.truth(v.id).crashed) stats_.crashes.push_back(v.id);

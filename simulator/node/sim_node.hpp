@@ -5,6 +5,7 @@
 #pragma once
 
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <map>
 #include <memory>
@@ -35,7 +36,12 @@ struct SimStats {
   std::size_t contacts = 0;
   std::map<int, std::uint64_t> mocap_lost;
   std::vector<int> unresponsive;  ///< agents that stopped answering in lockstep
-  bool flight_done = false;       ///< every agent landed after its plan
+  /// Agents whose command writer lost its liveliness (the process died): the
+  /// vehicle's motors were stopped at `lost_at_s` (simulated time) and the
+  /// simulator went on without it.
+  std::map<int, double> lost_agents;
+  std::uint64_t sensor_deadlines_missed = 0;  ///< --realtime: frames later than the DEADLINE
+  bool flight_done = false;                   ///< every agent landed after its plan
   /// Wall time from sending tick k's frames to the last command of tick k (us), lockstep only.
   std::vector<float> roundtrip_us;
 };
@@ -56,14 +62,23 @@ class SimNode {
     std::unique_ptr<dds::Writer<msg::SensorFrame, msg::SensorFramePubSubType>> sensors;
     std::unique_ptr<dds::Reader<msg::MotorCommand, msg::MotorCommandPubSubType>> command;
     MotorCommand last{};
-    bool done = false;                    ///< its agent said the flight is over
-    std::uint64_t answered_tick = ~0ull;  ///< tick of the latest command received
+    bool done = false;                                    ///< its agent said the flight is over
+    bool lost = false;                                    ///< liveliness of its command writer lost
+    bool motors_cut = false;                              ///< lost, and the world was told
+    std::chrono::steady_clock::time_point last_answer{};  ///< wall time of its latest command
+    std::uint64_t answered_tick = ~0ull;                  ///< tick of the latest command received
   };
 
   bool wait_for_team(const std::atomic<bool>& stop);
   void publish_sensors();
   void publish_truth();
   void on_command(std::size_t index, const msg::MotorCommand& c);
+  void on_lost(std::size_t index);
+  /// Stops the motors of newly lost vehicles (run thread: the world is not shared).
+  void cut_lost_vehicles();
+  std::size_t live_vehicles() const;  ///< under mutex_
+  /// Marks vehicles silent for faults.liveliness_lease x kSilentLeases (wall) lost.
+  void check_silent();  ///< under mutex_
 
   TeamConfig cfg_;
   SimNodeOptions opt_;
@@ -78,6 +93,7 @@ class SimNode {
   std::size_t answers_ = 0;  ///< commands in for the current tick
   std::uint64_t current_tick_ = 0;
   std::atomic<bool> have_mission_{false};
+  std::atomic<bool> started_{false};  ///< ticking: a lost command writer is a dead agent
   SimStats stats_;
   msg::SensorFrame frame_;  // reused: GroundTruth/SensorFrame are large-ish
   msg::GroundTruth truth_msg_;

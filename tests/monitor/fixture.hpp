@@ -84,6 +84,8 @@ struct Flight {
   std::uint64_t fingerprint = 0;
   /// Called before each tick's states: extra (e.g. hostile) frames for the session.
   std::function<void(Session&, std::uint64_t tick, double t)> inject;
+  /// Whether agent id publishes at time t (default: always); the truth goes on.
+  std::function<bool(int id, double t)> sends = [](int, double) { return true; };
 };
 
 // 60 Hz states (every 7th 400 Hz tick, close enough for a synthetic flight):
@@ -118,7 +120,7 @@ inline std::size_t fly(Session& s, const Flight& f) {
                                          : FlightMode::kLanded;
       auto st = state(id, tick, t, r, desired, mode, tau > T + 0.5);
       st.config_fingerprint = f.fingerprint;
-      s.on_state(st);
+      if (f.sends(id, t)) s.on_state(st);
       truth.positions_m[id] = r;
     }
     if (f.truth) s.on_truth(truth);

@@ -245,21 +245,36 @@ TEST_F(LauncherTest, ExitsWithTheMonitorsVerdict) {
   }
 }
 
-TEST_F(LauncherTest, TearsDownWhenAnAgentDies) {
-  Launch l(args({"--json"}), env({"FAKE_FAIL=agent-2", "FAKE_MONITOR_AFTER=never"}));
+TEST_F(LauncherTest, AnAgentDyingDoesNotTearDownTheTeam) {
+  // The flight goes on to the monitor's end; the launcher then exits 4 naming
+  // the agent and how it ended (docs/reliability.md).
+  Launch l(args({"--json"}), env({"FAKE_FAIL=agent-2", "FAKE_MONITOR_AFTER=0.6"}));
   EXPECT_EQ(l.finish().describe(), "exited with status 4");
   EXPECT_THAT(l.err, HasSubstr("[agent 2] agent-2 failing\n"));
-  EXPECT_THAT(l.err,
-              HasSubstr("continuum-launch: agent 2 exited with status 1; tearing the team down"));
+  EXPECT_THAT(l.err, HasSubstr("continuum-launch: agent 2 exited with status 1; the rest of the "
+                               "team flies on"));
+  EXPECT_THAT(l.err, HasSubstr("continuum-launch: agent 2 exited with status 1 during the flight"));
   // The agent's last words come before the news of its end.
   EXPECT_LT(l.err.find("agent-2 failing"), l.err.find("agent 2 exited"));
   const auto j = json_of(l);
-  EXPECT_EQ(j.at("outcome"), "child_failed");
+  EXPECT_EQ(j.at("outcome"), "agent_failed");
+  EXPECT_EQ(j.at("exit_status"), 4);
   EXPECT_EQ(j.at("processes").at("agent 2"), "exited with status 1");
+  EXPECT_EQ(j.at("processes").at("monitor"), "exited with status 0")
+      << l.err;                                                        // it ended the flight
+  EXPECT_EQ(j.at("processes").at("agent 1"), "exited with status 0");  // stopped after it
+  EXPECT_FALSE(fs::exists(f("monitor.signals")));                      // nobody stopped the monitor
+}
+
+TEST_F(LauncherTest, TheSimulatorDyingTearsDownTheTeam) {
+  Launch l(args({"--json"}), env({"FAKE_FAIL=sim", "FAKE_MONITOR_AFTER=never"}));
+  EXPECT_EQ(l.finish().describe(), "exited with status 4");
+  EXPECT_THAT(l.err, HasSubstr("continuum-launch: sim exited with status 1"));
+  EXPECT_THAT(l.err, HasSubstr("tearing the team down"));
+  const auto j = json_of(l);
+  EXPECT_EQ(j.at("outcome"), "child_failed");
   EXPECT_EQ(j.at("processes").at("monitor"), "exited with status 3");
-  EXPECT_EQ(j.at("monitor").at("incomplete"), true);  // the summary so far
   EXPECT_EQ(slurp(f("monitor.signals")), "TERM\n");
-  EXPECT_EQ(slurp(f("sim.signals")), "TERM\n");
 }
 
 TEST_F(LauncherTest, AProcessThatCannotStartTearsDownTheOthers) {

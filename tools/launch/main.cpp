@@ -1,8 +1,12 @@
 // continuum-launch: starts a team (sim, agents, monitor), sends the
 // MissionCommand, waits for the monitor's verdict and tears everything down.
 // Exit statuses and the flow are described in docs/launch.md.
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
@@ -10,7 +14,10 @@
 #include <cstring>
 #include <filesystem>
 #include <iostream>
+#include <map>
 #include <memory>
+#include <mutex>
+#include <optional>
 #include <sstream>
 #include <thread>
 
@@ -29,6 +36,25 @@ namespace {
 
 using MissionWriter =
     cdds::Writer<continuum::msg::MissionCommand, continuum::msg::MissionCommandPubSubType>;
+using StateReader = cdds::Reader<continuum::msg::AgentState, continuum::msg::AgentStatePubSubType>;
+
+// Every agent's latest flight mode, so that a Ctrl-C in real time can wait
+// for the team to be down before stopping it.
+struct TeamModes {
+  std::mutex mutex;
+  std::map<int, continuum::FlightMode> mode;
+  bool all_down(const std::vector<int>& ids) {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (int id : ids) {
+      auto it = mode.find(id);
+      if (it == mode.end()) continue;  // never heard of: nothing to wait for
+      if (it->second != continuum::FlightMode::kLanded &&
+          it->second != continuum::FlightMode::kIdle)
+        return false;
+    }
+    return true;
+  }
+};
 
 // continuum-plot draws a few PNGs from a CSV; this is far more than it needs.
 constexpr auto kPlotTimeout = std::chrono::seconds(300);
@@ -120,7 +146,30 @@ int Launcher::plot(const std::string& bin_dir, const std::string& log) {
   return 0;
 }
 
+// Shared-memory files left by Fast DDS processes that were killed (kill -9
+// skips their cleanup). `fastdds shm clean` removes only segments and ports
+// whose lock no live process holds, so other teams' files are safe. Best
+// effort: without the tool, or if it fails, the run goes on (Fast DDS 2.9
+// itself recovers ports whose owner died, this only keeps /dev/shm small).
+void clean_dead_shm() {
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
+  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
+  char arg0[] = "fastdds", arg1[] = "shm", arg2[] = "clean";
+  char* argv[] = {arg0, arg1, arg2, nullptr};
+  pid_t pid = 0;
+  if (posix_spawnp(&pid, "fastdds", &fa, nullptr, argv, environ) == 0) {
+    int st = 0;
+    while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
+    }
+  }
+  posix_spawn_file_actions_destroy(&fa);
+}
+
 int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds_profile) {
+  if (!std::getenv("CONTINUUM_NO_SHM_CLEAN")) clean_dead_shm();
   cl::TempDir tmp;
   cl::RunFiles files{tmp.path() + "/sim_stats.json", tmp.path() + "/monitor.json", opt_.log,
                      tmp.path() + "/monitor.ready"};
@@ -181,6 +230,9 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
   // (transient local, so a process that joins late still gets it).
   std::unique_ptr<cdds::Participant> participant;
   std::unique_ptr<MissionWriter> writer;
+  TeamModes modes;
+  std::vector<std::unique_ptr<StateReader>> state_readers;
+  continuum::msg::MissionCommand cmd;
   if (failure.empty() && !ended_early) {
     try {
       participant = std::make_unique<cdds::Participant>(domain, "continuum-launch");
@@ -190,14 +242,22 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
       // (bounded) first means the command does not depend on history at all.
       const std::size_t expected = agents.size() + sim.size() + monitor.size();
       double match_wait_s = 10.0;
-      if (const char* w = std::getenv("CONTINUUM_MISSION_MATCH_WAIT_S")) match_wait_s = std::atof(w);
+      if (const char* w = std::getenv("CONTINUUM_MISSION_MATCH_WAIT_S"))
+        match_wait_s = std::atof(w);
       const auto match_deadline =
           cl::Clock::now() + std::chrono::duration_cast<cl::Clock::duration>(
                                  std::chrono::duration<double>(match_wait_s));
       while (static_cast<std::size_t>(writer->matched()) < expected &&
              cl::Clock::now() < match_deadline)
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      continuum::msg::MissionCommand cmd;
+      if (opt_.realtime)
+        for (const auto& a : cfg_.agents)
+          state_readers.push_back(std::make_unique<StateReader>(
+              *participant, cdds::topics::state(a.id), cdds::Qos::kLossless,
+              [&modes, id = a.id](const continuum::msg::AgentState& s) {
+                std::lock_guard<std::mutex> lock(modes.mutex);
+                modes.mode[id] = static_cast<continuum::FlightMode>(s.mode());
+              }));
       cmd.seq(1);
       cmd.takeoff_time_s(result.takeoff_time_s);
       cmd.mission_start_time_s(result.mission_start_time_s);
@@ -213,8 +273,10 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
           fmt_s(result.mission_start_time_s) + " s (sim time)");
   }
 
-  // The flight: it ends when the monitor exits; anything else ending first is a failure.
+  // The flight: it ends when the monitor exits; the sim ending first is a failure.
   cl::Child* culprit = nullptr;
+  std::vector<cl::Child*> dead_agents;
+  std::optional<cl::Clock::time_point> landing_since;
   if (ended_early) {
     // Reported above; the teardown below stops what is left.
   } else if (failure.empty()) {
@@ -225,21 +287,74 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
         say("timed out after " + fmt_s(opt_.timeout_s) + " s (wall clock); tearing the team down");
         break;
       }
-      auto ev = team_.step(std::min<cl::Clock::duration>(deadline - now, std::chrono::seconds(1)),
-                           &signals_);
+      // Landing after a Ctrl-C: look at the team's modes five times a second.
+      const cl::Clock::duration tick = landing_since
+                                           ? cl::Clock::duration(std::chrono::milliseconds(200))
+                                           : cl::Clock::duration(std::chrono::seconds(1));
+      auto ev = team_.step(std::min<cl::Clock::duration>(deadline - now, tick), &signals_);
       if (std::any_of(ev.signals.begin(), ev.signals.end(), is_interrupt)) {
         result.outcome = "interrupted";
-        interrupted_ = true;
-        break;
+        // Real time: vehicles in the air must come down before anything
+        // stops, so the first Ctrl-C sends land_now and waits for the team
+        // to be on the ground (bounded). A second one, or lockstep, stops now.
+        if (!opt_.realtime || landing_since || !writer) {
+          interrupted_ = true;
+          break;
+        }
+        cmd.seq(cmd.seq() + 1);
+        cmd.land_now(true);
+        writer->write(cmd);
+        landing_since = cl::Clock::now();
+        say("interrupted: landing the team (land_now), then stopping; interrupt again to stop at "
+            "once");
       }
-      for (cl::Child* c : ev.exited)
-        if (c != monitor.front() && !culprit) culprit = c;
+      if (landing_since) {
+        std::vector<int> ids;
+        for (const auto& a : cfg_.agents) ids.push_back(a.id);
+        // From the flight altitude at the landing speed, the descent's soft
+        // start, the land detector, and as much again for margin.
+        const double land_s = 2.0 * (cfg_.team.altitude_m / cfg_.control.land_speed_m_s + 0.5 +
+                                     cfg_.control.land_detect_s);
+        const bool timed_out =
+            cl::Clock::now() - *landing_since > std::chrono::duration<double>(land_s);
+        if (modes.all_down(ids) || timed_out) {
+          say(timed_out ? "the team did not report landed within " + fmt_s(land_s) + " s; stopping"
+                        : "the team is down; stopping");
+          interrupted_ = true;
+          break;
+        }
+      }
+      for (cl::Child* c : ev.exited) {
+        if (c == monitor.front()) continue;
+        // A dead agent is a vehicle down, not the end of the flight: the
+        // simulator stops its motors, the others fly on under their failsafes
+        // and the monitor judges what happens. Anything else ending is.
+        if (std::find(agents.begin(), agents.end(), c) != agents.end()) {
+          dead_agents.push_back(c);
+          say(c->name() + " " + c->status().describe() + "; the rest of the team flies on");
+        } else if (!culprit) {
+          culprit = c;
+        }
+      }
       if (culprit) {
         result.outcome = "child_failed";
         say(culprit->name() + " " + culprit->status().describe() + "; tearing the team down");
+        if (!sim.empty() && culprit == sim.front()) {
+          // The agents detect a dead simulator by its liveliness lease, enter
+          // failsafe and exit saying so: give them that long before SIGTERM.
+          // (Within one lease by liveliness, four by silence; see agent_node.cpp.)
+          const double wait_s = 4.0 * cfg_.faults.liveliness_lease_s + 1.5;
+          team_.wait_all(agents,
+                         cl::Clock::now() + std::chrono::duration_cast<cl::Clock::duration>(
+                                                std::chrono::duration<double>(wait_s)),
+                         &signals_, [this](int sig) {
+                           if (is_interrupt(sig)) interrupted_ = true;
+                           return is_interrupt(sig);
+                         });
+        }
         break;
       }
-      if (!ev.exited.empty()) {
+      if (std::find(ev.exited.begin(), ev.exited.end(), monitor.front()) != ev.exited.end()) {
         result.outcome = "flight_ended";
         break;
       }
@@ -261,6 +376,7 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
     stop(sim, SIGTERM);
     stop(agents, SIGTERM);
   }
+  state_readers.clear();
   writer.reset();
   participant.reset();
 
@@ -281,10 +397,18 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
     std::vector<cl::Child*> rest = sim;
     rest.insert(rest.end(), agents.begin(), agents.end());
     for (auto* c : rest)
-      if (!c->status().success()) {
+      if (!c->status().success() &&
+          std::find(dead_agents.begin(), dead_agents.end(), c) == dead_agents.end()) {
         say(c->name() + " " + c->status().describe() + " at shutdown");
         code = cl::kExitFailure;
       }
+  }
+  if (!dead_agents.empty() && !interrupted_) {
+    // Named once more at the end, where a reader of the log looks first.
+    for (auto* c : dead_agents)
+      say(c->name() + " " + c->status().describe() + " during the flight");
+    if (result.outcome == "flight_ended") result.outcome = "agent_failed";
+    if (code != cl::kExitBadInput) code = cl::kExitFailure;
   }
 
   if (!opt_.plot_dir.empty() && !interrupted_) {

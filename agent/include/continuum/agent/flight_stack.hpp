@@ -31,6 +31,8 @@ struct AgentStatus {
   double plan_time_s = 0.0;             ///< tau = t - t0 in mission (negative before t0), else 0
   double mocap_age_s = 0.0;             ///< now minus the stamp of the latest mocap sample
   std::uint32_t rejected_commands = 0;  ///< commands not valid in the mode they came in
+  /// Failsafe entered because no mocap fix came for faults.mocap_loss_land.
+  bool mocap_lost = false;
   bool motors_saturated = false;
 };
 
@@ -72,6 +74,7 @@ class FlightStack {
   bool touchdown(double t_s, double dt_s, const StateEstimate& est, double descent_m_s);
 
   ControlParams cp_;
+  double mocap_loss_land_s_;  ///< faults.mocap_loss_land
   VehicleParams vehicle_;
   double altitude_m_;
   double nominal_dt_s_;

@@ -84,29 +84,49 @@ class Participant {
   std::map<std::string, fdds::Topic*> topics_;
 };
 
-fdds::DataWriterQos writer_qos(const Participant&, Qos);
-fdds::DataReaderQos reader_qos(const Participant&, Qos);
+/// Fault detection by DDS itself (docs/reliability.md): a DEADLINE on a
+/// periodic stream and an AUTOMATIC LIVELINESS lease on its writer. Both are
+/// wall-clock. Writer and reader of a topic must use the same Watch: a reader
+/// asking for a deadline or lease that the writer does not offer never matches.
+struct Watch {
+  double deadline_s = 0.0;  ///< 0: none (Fast DDS's infinite default)
+  double lease_s = 0.0;     ///< 0: none; else AUTOMATIC liveliness with this lease
+  /// Reader side, in Fast DDS's listener thread.
+  std::function<void()> on_deadline_missed;
+  /// Reader side: alive_count went to 0 (false) or back above it (true).
+  std::function<void(bool alive)> on_liveliness;
+};
 
-/// Counts matched readers; Fast DDS 2.9.1 also wants a listener of its own on
-/// writers with deadlines, which this provides.
+fdds::DataWriterQos writer_qos(const Participant&, Qos, const Watch& = {});
+fdds::DataReaderQos reader_qos(const Participant&, Qos, const Watch& = {});
+
+/// Counts matched readers and missed offered deadlines. Fast DDS 2.9.1 crashes
+/// when a writer with a deadline has no listener of its own: every Writer gets
+/// one of these.
 class MatchCounter : public fdds::DataWriterListener {
  public:
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
     matched_.store(s.current_count);
   }
+  void on_offered_deadline_missed(fdds::DataWriter*,
+                                  const fdds::OfferedDeadlineMissedStatus&) override {
+    deadlines_missed_.fetch_add(1);
+  }
   int matched() const { return matched_.load(); }
+  std::uint64_t deadlines_missed() const { return deadlines_missed_.load(); }
 
  private:
   std::atomic<int> matched_{0};
+  std::atomic<std::uint64_t> deadlines_missed_{0};
 };
 
 /// Typed writer owning its DataWriter.
 template <class T, class PubSubType>
 class Writer {
  public:
-  Writer(Participant& p, const std::string& topic_name, Qos qos) : p_(p) {
+  Writer(Participant& p, const std::string& topic_name, Qos qos, const Watch& watch = {}) : p_(p) {
     fdds::Topic* t = p.topic<PubSubType>(topic_name);
-    writer_ = p.publisher()->create_datawriter(t, writer_qos(p, qos), &listener_);
+    writer_ = p.publisher()->create_datawriter(t, writer_qos(p, qos, watch), &listener_);
     if (!writer_) throw DdsError("cannot create writer on " + topic_name);
   }
   ~Writer() {
@@ -119,6 +139,7 @@ class Writer {
   /// False when Fast DDS refused the sample (history full past max_blocking_time).
   bool write(const T& sample) { return writer_->write(const_cast<T*>(&sample)); }
   int matched() const { return listener_.matched(); }
+  std::uint64_t deadlines_missed() const { return listener_.deadlines_missed(); }
   fdds::DataWriter* get() const { return writer_; }
 
  private:
@@ -134,10 +155,11 @@ class Reader : private fdds::DataReaderListener {
  public:
   using Callback = std::function<void(const T&)>;
 
-  Reader(Participant& p, const std::string& topic_name, Qos qos, Callback on_sample)
-      : p_(p), on_sample_(std::move(on_sample)) {
+  Reader(Participant& p, const std::string& topic_name, Qos qos, Callback on_sample,
+         Watch watch = {})
+      : p_(p), on_sample_(std::move(on_sample)), watch_(std::move(watch)) {
     fdds::Topic* t = p.topic<PubSubType>(topic_name);
-    reader_ = p.subscriber()->create_datareader(t, reader_qos(p, qos), this);
+    reader_ = p.subscriber()->create_datareader(t, reader_qos(p, qos, watch_), this);
     if (!reader_) throw DdsError("cannot create reader on " + topic_name);
   }
   ~Reader() {
@@ -148,9 +170,20 @@ class Reader : private fdds::DataReaderListener {
   Reader& operator=(const Reader&) = delete;
 
   int matched() const { return matched_.load(); }
+  std::uint64_t deadlines_missed() const { return deadlines_missed_.load(); }
   fdds::DataReader* get() const { return reader_; }
 
  private:
+  void on_requested_deadline_missed(fdds::DataReader*,
+                                    const fdds::RequestedDeadlineMissedStatus&) override {
+    deadlines_missed_.fetch_add(1);
+    if (watch_.on_deadline_missed) watch_.on_deadline_missed();
+  }
+  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
+    if (!watch_.on_liveliness) return;
+    if (s.alive_count == 0 && s.not_alive_count_change > 0) watch_.on_liveliness(false);
+    if (s.alive_count > 0 && s.alive_count_change > 0) watch_.on_liveliness(true);
+  }
   void on_data_available(fdds::DataReader* r) override {
     fdds::SampleInfo info;
     while (r->take_next_sample(&sample_, &info) == ReturnCode_t::RETCODE_OK) {
@@ -165,8 +198,10 @@ class Reader : private fdds::DataReaderListener {
   using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
   Participant& p_;
   Callback on_sample_;
+  Watch watch_;
   T sample_;
   std::atomic<int> matched_{0};
+  std::atomic<std::uint64_t> deadlines_missed_{0};
   fdds::DataReader* reader_ = nullptr;
 };
 

@@ -102,7 +102,8 @@ class Session {
   std::set<int> team_ids_;
   RejectCounts rejected_;
   std::optional<double> clock_s_;
-  std::map<int, double> lost_at_;
+  std::map<int, double> lost_at_;     ///< agent -> the monitor's clock when it was lost
+  std::map<int, double> last_stamp_;  ///< newest accepted state stamp per agent
   /// Per agent, from its states: what the faults did (summary "faults").
   struct AgentFaults {
     std::uint64_t fallback_states = 0;       ///< states with using_fallback

@@ -1,0 +1,207 @@
+// The failsafe table of docs/reliability.md, end to end: the real launcher,
+// simulator, five agents and monitor over DDS, with faults injected from
+// outside (kill -9) or from the config (lossy links). Each test asserts the
+// reaction and prints the figures the document quotes.
+#include <gtest/gtest.h>
+
+#include <sys/prctl.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+
+#include "../e2e/run.hpp"
+#include "live_run.hpp"
+
+using continuum::test::bin;
+using continuum::test::run;
+using continuum::test::source;
+using nlohmann::json;
+namespace ft = continuum::faults_test;
+using namespace std::chrono_literals;
+
+namespace {
+
+json parse(const std::string& out, const std::string& err) {
+  try {
+    return json::parse(out);
+  } catch (const json::exception& e) {
+    ADD_FAILURE() << "stdout is not JSON: " << e.what() << "\n" << out << "\n" << err;
+    return json::object();
+  }
+}
+
+double seconds(ft::WallClock::duration d) { return std::chrono::duration<double>(d).count(); }
+
+std::vector<std::string> launch(const std::vector<std::string>& extra) {
+  std::vector<std::string> argv{bin("continuum-launch"), source("config/five_agent.yaml"),
+                                "--json"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  return argv;
+}
+
+// Waits until the team is airborne: the MissionCommand is out (launcher's
+// line) and then some wall time, which in lockstep is well past take-off
+// (0.5 s) and well before landing (~33 s simulated) at any measured speed.
+void wait_airborne(ft::LiveRun& l) {
+  ASSERT_TRUE(l.wait_line("mission start at", 60.0)) << l.err();
+  std::this_thread::sleep_for(4s);
+}
+
+// Local mode, follower 5 killed: it is follower 4's in-neighbour, so one run
+// shows two rows of the table: the simulator stops vehicle 5's motors (it
+// falls, a crash), and follower 4 falls back to its global desired position.
+TEST(TeamFaults, AgentKilledItsVehicleFallsANeighbourFallsBackOthersLand) {
+  ft::LiveRun l(launch({"--set", "team.follower_mode=local"}));
+  wait_airborne(l);
+  const auto pid = l.child({"--id", "5"});
+  ASSERT_TRUE(pid) << l.err();
+  const auto killed_at = ft::WallClock::now();
+  ASSERT_EQ(::kill(*pid, SIGKILL), 0);
+  const auto lost = l.wait_line("continuum-sim: agent 5 lost", 10.0);
+  ASSERT_TRUE(lost) << l.err();
+  const int status = l.finish(300.0);
+  const double reaction = seconds(*lost - killed_at);
+  std::printf("agent 5 SIGKILL -> simulator stops its motors after %.3f s (wall)\n", reaction);
+  // Liveliness (0.5 s lease) when Fast DDS reports it, else 8 leases of
+  // silence, checked at the 0.5 s re-send cadence.
+  EXPECT_LT(reaction, 5.0);
+  EXPECT_EQ(status, 4) << l.err();
+  EXPECT_NE(l.err().find("agent 5 killed by SIGKILL during the flight"), std::string::npos)
+      << l.err();
+  const json j = parse(l.out(), l.err());
+  EXPECT_EQ(j["outcome"], "agent_failed");
+  EXPECT_EQ(j["processes"]["agent 5"], "killed by SIGKILL");
+  for (const char* p : {"agent 1", "agent 2", "agent 3", "agent 4", "sim"})
+    EXPECT_EQ(j["processes"][p], "exited with status 0") << p << "\n" << l.err();
+  const json& sim = j["sim"];
+  ASSERT_TRUE(sim["lost_agents"].contains("5")) << sim.dump(2);
+  EXPECT_EQ(sim["crashes"], json::array({5})) << sim.dump(2);
+  EXPECT_TRUE(sim["flight_done"].get<bool>()) << sim.dump(2);  // the other four landed
+  const json& mon = j["monitor"];
+  EXPECT_TRUE(mon["lost_agents"].contains("5")) << mon.dump(2);
+  EXPECT_FALSE(mon["held"].get<bool>());
+  EXPECT_TRUE(mon["flight_ended"].get<bool>());
+  // Follower 4 flew on its global desired position once 5's state was stale.
+  const json& f4 = mon["faults"]["agents"]["4"];
+  ASSERT_FALSE(f4["first_fallback_s"].is_null()) << mon["faults"].dump(2);
+  const double lost_at = sim["lost_agents"]["5"].get<double>();
+  const double fallback = f4["first_fallback_s"].get<double>() - lost_at;
+  std::printf(
+      "agent 5 lost at t = %.4f s (sim); follower 4 in fallback %.4f s later (sim), for "
+      "%llu states; monitor: %s\n",
+      lost_at, fallback,
+      static_cast<unsigned long long>(f4["fallback_states"].get<std::uint64_t>()),
+      mon["reason"].get<std::string>().c_str());
+  EXPECT_GE(fallback, 0.0);
+  EXPECT_LT(fallback, 0.25 + 0.05);  // control.neighbor_timeout, to a state period
+  EXPECT_GE(f4["stale_neighbor_events"].get<int>(), 1);
+}
+
+TEST(TeamFaults, SimulatorKilledAgentsFailsafeAndExitLauncherNonZero) {
+  ft::LiveRun l(launch({}));
+  wait_airborne(l);
+  const auto pid = l.child({"--stats-file"});  // only the sim gets one from the launcher
+  ASSERT_TRUE(pid) << l.err();
+  const auto killed_at = ft::WallClock::now();
+  ASSERT_EQ(::kill(*pid, SIGKILL), 0);
+  double slowest = 0.0;
+  for (int id = 1; id <= 5; ++id) {
+    const std::string who = "continuum-agent " + std::to_string(id) + ": the simulator was lost";
+    const auto at = l.wait_line(who, 10.0);
+    ASSERT_TRUE(at) << who << "\n" << l.err();
+    slowest = std::max(slowest, seconds(*at - killed_at));
+  }
+  std::printf("simulator SIGKILL -> every agent in failsafe and exiting after %.3f s (wall)\n",
+              slowest);
+  EXPECT_LT(slowest, 3.0);  // 4 leases of silence at most, checked every 50 ms
+  EXPECT_EQ(l.finish(60.0), 4) << l.err();
+  EXPECT_NE(l.err().find("sim killed by SIGKILL"), std::string::npos) << l.err();
+  const json j = parse(l.out(), l.err());
+  for (int id = 1; id <= 5; ++id)
+    EXPECT_EQ(j["processes"]["agent " + std::to_string(id)], "exited with status 3") << l.err();
+}
+
+// After the kills above (shared-memory files of dead processes left behind),
+// a run starts and flies cleanly.
+TEST(TeamFaults, AfterKillsTheNextRunStartsCleanly) {
+  const auto r = run({bin("continuum-launch"), source("config/single_square.yaml"), "--json"}, 300);
+  EXPECT_EQ(r.status, 0) << r.err;
+  const json j = parse(r.out, r.err);
+  EXPECT_EQ(j["outcome"], "flight_ended");
+}
+
+// 20 % bursty loss (Gilbert-Elliott: stationary bad share 0.125 / (0.125 + 0.5)
+// = 20 %, mean burst 2 samples) on the mocap and on every in-neighbour link:
+// the paper's global-mode flight still holds collision avoidance and
+// containment, and the run says how many samples were lost.
+TEST(TeamFaults, TwentyPercentBurstyLossGlobalFlightHolds) {
+  const std::vector<std::string> sets = {
+      "simulation.mocap.p_good_to_bad=0.125", "simulation.mocap.p_bad_to_good=0.5",
+      "faults.neighbor_link.p_good_to_bad=0.125", "faults.neighbor_link.p_bad_to_good=0.5"};
+  std::vector<std::string> extra;
+  for (const auto& s : sets) extra.insert(extra.end(), {"--set", s});
+  const auto r = run(launch(extra), 300);
+  const json j = parse(r.out, r.err);
+  ASSERT_TRUE(j.contains("monitor")) << r.err;
+  for (const char* c : {"collision", "containment"})
+    EXPECT_TRUE(j["monitor"]["constraints"][c]["held"].get<bool>()) << c << "\n" << r.err;
+  std::uint64_t lost = 0;
+  for (const auto& [id, n] : j["sim"]["mocap_lost"].items()) lost += n.get<std::uint64_t>();
+  const double sim_time = j["sim_time_s"].get<double>();
+  const double offered = 5.0 * 60.0 * sim_time;
+  std::printf("mocap: %llu of ~%.0f samples lost (%.1f %%) over %.2f s; monitor %s; exit %d\n",
+              static_cast<unsigned long long>(lost), offered, 100.0 * lost / offered, sim_time,
+              j["monitor"]["status"].get<std::string>().c_str(), r.status);
+  EXPECT_GT(lost, 0.15 * offered);
+  EXPECT_LT(lost, 0.25 * offered);
+  EXPECT_EQ(r.status, 0) << r.err;  // the deviations held too
+}
+
+}  // namespace
+
+namespace {
+
+// Ctrl-C in real time lands the team first: every vehicle reports landed,
+// nothing crashed, the launcher exits 130 and no process is left.
+TEST(TeamFaults, CtrlCInRealTimeLandsTheTeamThenStops) {
+  ASSERT_EQ(::prctl(PR_SET_CHILD_SUBREAPER, 1), 0);
+  ft::LiveRun l(
+      {bin("continuum-launch"), source("config/single_square.yaml"), "--json", "--realtime"});
+  ASSERT_TRUE(l.wait_line("mission start at", 60.0)) << l.err();
+  std::this_thread::sleep_for(4s);  // real time: climbing or holding at ~1.5 m
+  const auto sent = ft::WallClock::now();
+  ASSERT_EQ(::kill(l.pid(), SIGINT), 0);
+  const auto down = l.wait_line("the team is down; stopping", 30.0);
+  EXPECT_EQ(l.finish(60.0), 130) << l.err();
+  ASSERT_TRUE(down) << l.err();
+  std::printf("Ctrl-C (real time) -> team landed and reported down after %.3f s (wall)\n",
+              seconds(*down - sent));
+  const json j = parse(l.out(), l.err());
+  EXPECT_EQ(j["outcome"], "interrupted");
+  EXPECT_EQ(j["monitor"]["agents"]["1"]["last_mode"], "landed") << j["monitor"].dump(2);
+  EXPECT_EQ(j["sim"]["crashes"], json::array());
+  EXPECT_EQ(j["processes"]["sim"], "exited with status 0");
+  EXPECT_EQ(j["processes"]["agent 1"], "exited with status 0");
+  // Nothing of the team is left: orphans would have been re-parented to us.
+  std::this_thread::sleep_for(500ms);
+  int st = 0;
+  EXPECT_EQ(::waitpid(-1, &st, WNOHANG), -1);
+  EXPECT_EQ(errno, ECHILD);
+}
+
+// Ctrl-C in lockstep stops the five-vehicle team at once and cleanly.
+TEST(TeamFaults, CtrlCInLockstepStopsCleanly) {
+  ft::LiveRun l(launch({}));
+  ASSERT_TRUE(l.wait_line("mission start at", 60.0)) << l.err();
+  std::this_thread::sleep_for(2s);
+  ASSERT_EQ(::kill(l.pid(), SIGINT), 0);
+  EXPECT_EQ(l.finish(60.0), 130) << l.err();
+  const json j = parse(l.out(), l.err());
+  EXPECT_EQ(j["outcome"], "interrupted");
+  for (const char* p : {"sim", "agent 1", "agent 2", "agent 3", "agent 4", "agent 5"})
+    EXPECT_EQ(j["processes"][p], "exited with status 0") << p << "\n" << l.err();
+  EXPECT_EQ(j["processes"]["monitor"], "exited with status 3");
+}
+
+}  // namespace
