@@ -158,6 +158,38 @@ TEST(TeamFaults, TwentyPercentBurstyLossGlobalFlightHolds) {
   EXPECT_EQ(r.status, 0) << r.err;  // the deviations held too
 }
 
+// The same loss with followers in local mode, where the in-neighbour links
+// matter: about 20 % of the followers' in-neighbour states are lost, the
+// followers fly on the rest, and the constraints still hold.
+TEST(TeamFaults, TwentyPercentBurstyLossLocalFlightHolds) {
+  const std::vector<std::string> sets = {
+      "team.follower_mode=local", "simulation.mocap.p_good_to_bad=0.125",
+      "simulation.mocap.p_bad_to_good=0.5", "faults.neighbor_link.p_good_to_bad=0.125",
+      "faults.neighbor_link.p_bad_to_good=0.5"};
+  std::vector<std::string> extra;
+  for (const auto& s : sets) extra.insert(extra.end(), {"--set", s});
+  const auto r = run(launch(extra), 300);
+  const json j = parse(r.out, r.err);
+  ASSERT_TRUE(j.contains("monitor")) << r.err;
+  for (const char* c : {"collision", "containment"})
+    EXPECT_TRUE(j["monitor"]["constraints"][c]["held"].get<bool>()) << c << "\n" << r.err;
+  const double sim_time = j["sim_time_s"].get<double>();
+  // Two followers, three in-neighbours each, 60 states a second.
+  const double offered = 2.0 * 3.0 * 60.0 * sim_time;
+  const auto lost = j["monitor"]["faults"]["link_lost_total"].get<std::uint64_t>();
+  std::printf("in-neighbour links: %llu of ~%.0f states lost (%.1f %%); fallback states %llu / "
+              "%llu; monitor %s; exit %d\n",
+              static_cast<unsigned long long>(lost), offered, 100.0 * lost / offered,
+              static_cast<unsigned long long>(
+                  j["monitor"]["faults"]["agents"]["4"]["fallback_states"].get<std::uint64_t>()),
+              static_cast<unsigned long long>(
+                  j["monitor"]["faults"]["agents"]["5"]["fallback_states"].get<std::uint64_t>()),
+              j["monitor"]["status"].get<std::string>().c_str(), r.status);
+  EXPECT_GT(lost, 0.15 * offered);
+  EXPECT_LT(lost, 0.25 * offered);
+  EXPECT_EQ(r.status, 0) << r.err;
+}
+
 }  // namespace
 
 namespace {
