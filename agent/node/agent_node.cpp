@@ -12,7 +12,8 @@ namespace continuum::agent {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-}
+StateSample to_sample(const msg::AgentState& s);  // below
+}  // namespace
 
 AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cfg,
                      const AgentNodeOptions& opt)
@@ -45,6 +46,20 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
                            cv_.notify_all();
                          }}));
     }
+  }
+  // Every leader's state, to notice a lost leader: its states stop. (Not a
+  // lockstep input: nothing waits for them, and the limit below is 100 ticks.)
+  for (int l : cfg.leader_ids()) {
+    if (l == id) continue;
+    leaders_.push_back(std::make_unique<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>(
+        participant_, dds::topics::state(l), dds::Qos::kLossless,
+        [this, l](const msg::AgentState& s) {
+          const StateSample sample = to_sample(s);
+          if (check_state(sample, l, team_ids_, cfg_.faults.samples, std::nullopt)) return;
+          std::lock_guard<std::mutex> lock(mutex_);
+          leader_stamp_[l] = std::max(leader_stamp_[l], sample.stamp_s);
+        },
+        dds::Watch{0.0, cfg.faults.liveliness_lease_s, {}, {}}));
   }
   mission_ = std::make_unique<dds::Reader<msg::MissionCommand, msg::MissionCommandPubSubType>>(
       participant_, dds::topics::mission(), dds::Qos::kLatched,
@@ -84,6 +99,7 @@ AgentNode::~AgentNode() {
   sensors_.reset();
   mission_.reset();
   neighbors_.clear();
+  leaders_.clear();
 }
 
 namespace {
@@ -260,6 +276,20 @@ void AgentNode::step(const msg::SensorFrame& f) {
         landing_ = true;
       }
     }
+    // A leader whose states stopped while this vehicle flies: the team holds
+    // its formation and lands together (each agent decides on its own, from
+    // the same states, within a state period of the others).
+    if (took_off_ && !lost_leader_ && stack_.mode() != FlightMode::kLanded)
+      for (const auto& [l, stamp] : leader_stamp_)
+        if (t - stamp > cfg_.control.neighbor_timeout_s) {
+          lost_leader_ = l;
+          stack_.abort_plan();
+          std::fprintf(stderr,
+                       "continuum-agent %d: leader %d lost (no state for %.3f s) at t = %.3f s: "
+                       "holding the formation, then landing\n",
+                       id_, l, t - stamp, t);
+          break;
+        }
     if (f.tick() > 0) {
       const double rate = cfg_.sim.control_rate_hz;
       const double state_rate = cfg_.control.mocap_rate_hz;

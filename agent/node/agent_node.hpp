@@ -56,6 +56,8 @@ class AgentNode {
   /// run() returned because the simulator's liveliness was lost mid-run.
   bool sim_lost() const { return sim_lost_; }
   double sim_silent_s() const { return sim_silent_s_; }  ///< wall time without a frame then
+  /// The leader whose loss made this agent abort the plan, if any.
+  std::optional<int> lost_leader() const { return lost_leader_; }
 
  private:
   void handle(const msg::SensorFrame& f);  ///< dedupe, then step; serialised
@@ -107,6 +109,11 @@ class AgentNode {
   std::map<int, LinkChannel> links_;  ///< under mutex_: per in-neighbour
   /// Per in-neighbour: simulated time from which each pending state may be used.
   std::map<int, std::deque<double>> release_;
+  /// Leaders other than this agent: their states' newest stamp, to tell a lost
+  /// leader (the team then holds its formation and lands).
+  std::vector<std::unique_ptr<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>> leaders_;
+  std::map<int, double> leader_stamp_;  ///< under mutex_
+  std::optional<int> lost_leader_;
   std::set<int> dead_neighbors_;  ///< under mutex_: in-neighbours whose liveliness is lost
   std::optional<std::chrono::steady_clock::time_point> sim_lost_at_;  ///< under mutex_
   std::atomic<bool> sim_lost_{false};

@@ -62,7 +62,18 @@ void FlightStack::failsafe() {
 }
 
 bool FlightStack::mission_complete() const {
-  return modes_.mode() == FlightMode::kLanded && flew_plan_;
+  return modes_.mode() == FlightMode::kLanded && (flew_plan_ || abort_at_s_.has_value());
+}
+
+void FlightStack::abort_plan() {
+  if (abort_at_s_) return;
+  const double t = last_t_s_.value_or(0.0);
+  abort_at_s_ = t;
+  if (modes_.mode() == FlightMode::kMission && t0_s_) {
+    frozen_tau_s_ = t - *t0_s_;
+  } else if (modes_.mode() == FlightMode::kTakeoff || modes_.mode() == FlightMode::kHold) {
+    land();
+  }
 }
 
 void FlightStack::start_takeoff(double t_s, const StateEstimate& est) {
@@ -124,9 +135,14 @@ bool FlightStack::touchdown(double t_s, double dt_s, const StateEstimate& est, d
 }
 
 PositionSetpoint FlightStack::mission_setpoint(double t_s, bool* fallback, Vec3* global) {
-  const double tau = t_s - t0_s_.value_or(t_s);
+  const double tau = frozen_tau_s_ ? *frozen_tau_s_ : t_s - t0_s_.value_or(t_s);
   status_.plan_time_s = tau;
-  const PositionSetpoint g = guidance_.global(tau);
+  PositionSetpoint g = guidance_.global(tau);
+  if (frozen_tau_s_) {
+    // Holding the formation: where the plan was, at rest.
+    g.velocity_m_s.setZero();
+    g.acceleration_m_s2.setZero();
+  }
   *global = g.position_m;
   *fallback = false;
   if (tau < 0.0 || !neighbors_) return g;
@@ -176,6 +192,8 @@ MotorCommand FlightStack::update(double t_s, const ImuSample& imu) {
         const double tau = t_s - *t0_s_;
         if (tau >= guidance_.plan_duration_s()) plan_finished_ = true;
         in.mission_done = cp_.auto_land && tau >= guidance_.plan_duration_s() + cp_.land_delay_s;
+        // Aborted: hold the frozen formation, then land with the team.
+        if (abort_at_s_ && t_s >= *abort_at_s_ + kAbortHold_s) in.mission_done = true;
       }
       break;
     case FlightMode::kLand:

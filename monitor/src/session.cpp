@@ -71,6 +71,7 @@ void Session::on_state(const StateFrame& f) {
   af.link_lost = f.link_lost;
   af.rejected = f.rejected_samples;
   if (f.mode == FlightMode::kFailsafe && !af.failsafe_at_s) af.failsafe_at_s = f.stamp_s;
+  if (f.mode == FlightMode::kLand && !af.land_at_s) af.land_at_s = f.stamp_s;
   const auto it = live_.find(f.id);
   if (it != live_.end()) {
     LiveAgent& a = it->second;
@@ -89,8 +90,8 @@ void Session::on_state(const StateFrame& f) {
 
 void Session::on_agent_lost(int id) {
   if (!live_.count(id) || assembler_.lost().count(id) || flight_ended_) return;
-  std::fprintf(stderr, "continuum-monitor: agent %d lost (its process died) at t = %.3f s\n", id,
-               clock_s_.value_or(0.0));
+  std::fprintf(stderr, "continuum-monitor: %s %d lost (its process died) at t = %.3f s\n",
+               ev_.is_leader(id) ? "leader" : "agent", id, clock_s_.value_or(0.0));
   lost_at_[id] = clock_s_.value_or(0.0);
   assembler_.mark_lost(id);
 }
@@ -218,12 +219,17 @@ nlohmann::json Session::summary_json(const Verdict& v) const {
                                         {"stale_neighbor_events", af.stale_neighbor_events},
                                         {"link_lost", af.link_lost},
                                         {"rejected_samples", af.rejected},
-                                        {"failsafe_at_s", opt(af.failsafe_at_s)}};
+                                        {"failsafe_at_s", opt(af.failsafe_at_s)},
+                                        {"land_at_s", opt(af.land_at_s)}};
     link_lost += af.link_lost;
   }
   fj["link_lost_total"] = link_lost;
   j["lost_agents"] = nlohmann::json::object();
-  for (const auto& [id, t] : lost_at_) j["lost_agents"][std::to_string(id)] = t;
+  j["lost_leaders"] = nlohmann::json::array();
+  for (const auto& [id, t] : lost_at_) {
+    j["lost_agents"][std::to_string(id)] = t;
+    if (ev_.is_leader(id)) j["lost_leaders"].push_back(id);
+  }
   nlohmann::json& r = j["rejected_states"];
   r["total"] = rejected_.total();
   for (std::size_t i = 0; i < kSampleRejectCount; ++i) {

@@ -98,6 +98,52 @@ TEST(TeamFaults, AgentKilledItsVehicleFallsANeighbourFallsBackOthersLand) {
   EXPECT_GE(f4["stale_neighbor_events"].get<int>(), 1);
 }
 
+// A leader killed: its vehicle falls; the others notice its states stopped,
+// hold the formation where the plan was and land together; the monitor
+// reports the lost leader.
+TEST(TeamFaults, LeaderKilledTheTeamHoldsItsFormationAndLands) {
+  ft::LiveRun l(launch({}));
+  wait_airborne(l);
+  const auto pid = l.child({"--id", "1"});
+  ASSERT_TRUE(pid) << l.err();
+  ASSERT_EQ(::kill(*pid, SIGKILL), 0);
+  const int status = l.finish(300.0);
+  EXPECT_EQ(status, 4) << l.err();
+  for (int id = 2; id <= 5; ++id)
+    EXPECT_NE(l.err().find("continuum-agent " + std::to_string(id) + ": leader 1 lost"),
+              std::string::npos)
+        << id << "\n"
+        << l.err();
+  const json j = parse(l.out(), l.err());
+  const json& sim = j["sim"];
+  ASSERT_TRUE(sim["lost_agents"].contains("1")) << sim.dump(2);
+  EXPECT_EQ(sim["crashes"], json::array({1})) << sim.dump(2);
+  EXPECT_TRUE(sim["flight_done"].get<bool>()) << sim.dump(2);  // the four landed, done
+  // The simulator's contact list also holds ground crashes (b = -1): the
+  // fallen leader's is the only one, no two vehicles touched.
+  EXPECT_EQ(sim["contacts"], 1);
+  const json& mon = j["monitor"];
+  EXPECT_EQ(mon["lost_leaders"], json::array({1})) << mon.dump(2);
+  EXPECT_TRUE(mon["flight_ended"].get<bool>());
+  const double lost_at = sim["lost_agents"]["1"].get<double>();
+  double first = 1e9, last = 0.0;
+  for (int id = 2; id <= 5; ++id) {
+    const std::string k = std::to_string(id);
+    EXPECT_EQ(mon["agents"][k]["last_mode"], "landed") << k;
+    const json& land = mon["faults"]["agents"][k]["land_at_s"];
+    ASSERT_FALSE(land.is_null()) << k << "\n" << mon["faults"].dump(2);
+    first = std::min(first, land.get<double>());
+    last = std::max(last, land.get<double>());
+    EXPECT_EQ(j["processes"]["agent " + k], "exited with status 0") << k;
+  }
+  std::printf("leader 1 lost at t = %.4f s (sim); the others began landing %.4f-%.4f s later "
+              "(together within %.4f s)\n",
+              lost_at, first - lost_at, last - lost_at, last - first);
+  // Its states stop at the kill (before lost_at): neighbour timeout + the hold.
+  EXPECT_LT(last - lost_at, 0.25 + 1.0 + 0.1);
+  EXPECT_LT(last - first, 0.05);  // together, to a few state periods
+}
+
 TEST(TeamFaults, SimulatorKilledAgentsFailsafeAndExitLauncherNonZero) {
   ft::LiveRun l(launch({}));
   wait_airborne(l);

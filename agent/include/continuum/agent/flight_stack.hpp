@@ -53,12 +53,19 @@ class FlightStack {
   void start_mission(double t0_s);
   void land();
   void failsafe();
+  /// A leader is lost: the plan stops where it is (plan time frozen, so the
+  /// team holds its current formation) and, after kAbortHold_s, the vehicle
+  /// lands. Landed after an abort counts as done (mission_complete()), so the
+  /// team's flight ends. Before the mission it simply lands.
+  void abort_plan();
+  bool plan_aborted() const { return abort_at_s_.has_value(); }
+  static constexpr double kAbortHold_s = 1.0;
 
   /// One control tick at time t_s; imu is this tick's sample.
   MotorCommand update(double t_s, const ImuSample& imu);
 
   const AgentStatus& status() const { return status_; }
-  bool mission_complete() const;  ///< landed after flying the plan to its end
+  bool mission_complete() const;  ///< landed after flying the plan to its end (or aborting it)
 
   int id() const { return guidance_.id(); }
   FlightMode mode() const { return modes_.mode(); }
@@ -100,6 +107,8 @@ class FlightStack {
   bool plan_finished_ = false;
   bool flew_plan_ = false;  // plan_finished_ held when the vehicle touched down
   bool last_saturated_ = false;
+  std::optional<double> abort_at_s_;  ///< time abort_plan() took effect
+  std::optional<double> frozen_tau_s_;
 
   AgentStatus status_;
 };

@@ -111,6 +111,7 @@ class Session {
     std::optional<double> last_fallback_s;   ///< stamp of the last
     std::uint32_t mocap_gaps = 0, stale_neighbor_events = 0, link_lost = 0, rejected = 0;
     std::optional<double> failsafe_at_s;
+    std::optional<double> land_at_s;  ///< stamp of its first state in kLand
   };
   std::map<int, AgentFaults> faults_;  ///< agent -> the monitor's clock when it was lost
   bool flight_ended_ = false;
