@@ -105,3 +105,53 @@ TEST(ClosedLoopTeam, SilentNeighbourMakesTheFollowerFlyItsGlobalPosition) {
   EXPECT_EQ(f4.status().stale_neighbor_events, 1u);
   EXPECT_TRUE(cl.world().contacts().empty());
 }
+
+// abort_plan (a lost leader): every vehicle freezes the plan where it is,
+// holds that formation at rest for kAbortHold_s, then lands in place; landed
+// after an abort counts as done.
+TEST(ClosedLoopTeam, AbortedPlanHoldsTheFormationAndLandsTogether) {
+  const TeamConfig cfg = five_local();
+  ClosedLoop cl(cfg);
+  cl.run_until(0.5);
+  const double t0 = 8.0;
+  take_off_and_sync(cl, t0);
+  cl.run_until(t0 + 5.0);  // mid-plan, the formation moving
+  std::map<int, Vec3> frozen;
+  cl.for_each([&](agent::FlightStack& s) {
+    s.abort_plan();
+    frozen[s.id()] = s.status().global_desired_m;
+  });
+  const double t_abort = cl.time_s();
+  double worst_hold_m = 0.0;
+  std::map<int, double> land_at;
+  const bool all_down = cl.run_until(
+      t_abort + 30.0,
+      [&] {
+        bool done = true;
+        cl.for_each([&](agent::FlightStack& s) { done = done && s.mission_complete(); });
+        return done;
+      },
+      [&] {
+        cl.for_each([&](agent::FlightStack& s) {
+          if (s.mode() == FlightMode::kLand && !land_at.count(s.id()))
+            land_at[s.id()] = cl.time_s();
+          // While holding (after a settling second), each vehicle stays by its frozen position.
+          if (s.mode() == FlightMode::kMission && cl.time_s() > t_abort + 0.5)
+            worst_hold_m =
+                std::max(worst_hold_m,
+                         (cl.world().truth(s.id()).position_m - frozen[s.id()]).head<2>().norm());
+        });
+      });
+  ASSERT_TRUE(all_down);
+  std::printf("abort: worst horizontal distance from the frozen formation while holding %.3f m\n",
+              worst_hold_m);
+  EXPECT_LT(worst_hold_m, cfg.team.delta_m);
+  ASSERT_EQ(land_at.size(), 5u);
+  for (const auto& [id, t] : land_at) {
+    EXPECT_NEAR(t - t_abort, agent::FlightStack::kAbortHold_s, 0.01) << id;
+    EXPECT_LT((cl.world().truth(id).position_m - frozen[id]).head<2>().norm(), cfg.team.delta_m)
+        << id;
+    EXPECT_FALSE(cl.world().truth(id).crashed) << id;
+  }
+  EXPECT_TRUE(cl.world().contacts().empty());
+}

@@ -136,9 +136,10 @@ TEST(TeamFaults, LeaderKilledTheTeamHoldsItsFormationAndLands) {
     last = std::max(last, land.get<double>());
     EXPECT_EQ(j["processes"]["agent " + k], "exited with status 0") << k;
   }
-  std::printf("leader 1 lost at t = %.4f s (sim); the others began landing %.4f-%.4f s later "
-              "(together within %.4f s)\n",
-              lost_at, first - lost_at, last - lost_at, last - first);
+  std::printf(
+      "leader 1 lost at t = %.4f s (sim); the others began landing %.4f-%.4f s later "
+      "(together within %.4f s)\n",
+      lost_at, first - lost_at, last - lost_at, last - first);
   // Its states stop at the kill (before lost_at): neighbour timeout + the hold.
   EXPECT_LT(last - lost_at, 0.25 + 1.0 + 0.1);
   EXPECT_LT(last - first, 0.05);  // together, to a few state periods
@@ -223,14 +224,15 @@ TEST(TeamFaults, TwentyPercentBurstyLossLocalFlightHolds) {
   // Two followers, three in-neighbours each, 60 states a second.
   const double offered = 2.0 * 3.0 * 60.0 * sim_time;
   const auto lost = j["monitor"]["faults"]["link_lost_total"].get<std::uint64_t>();
-  std::printf("in-neighbour links: %llu of ~%.0f states lost (%.1f %%); fallback states %llu / "
-              "%llu; monitor %s; exit %d\n",
-              static_cast<unsigned long long>(lost), offered, 100.0 * lost / offered,
-              static_cast<unsigned long long>(
-                  j["monitor"]["faults"]["agents"]["4"]["fallback_states"].get<std::uint64_t>()),
-              static_cast<unsigned long long>(
-                  j["monitor"]["faults"]["agents"]["5"]["fallback_states"].get<std::uint64_t>()),
-              j["monitor"]["status"].get<std::string>().c_str(), r.status);
+  std::printf(
+      "in-neighbour links: %llu of ~%.0f states lost (%.1f %%); fallback states %llu / "
+      "%llu; monitor %s; exit %d\n",
+      static_cast<unsigned long long>(lost), offered, 100.0 * lost / offered,
+      static_cast<unsigned long long>(
+          j["monitor"]["faults"]["agents"]["4"]["fallback_states"].get<std::uint64_t>()),
+      static_cast<unsigned long long>(
+          j["monitor"]["faults"]["agents"]["5"]["fallback_states"].get<std::uint64_t>()),
+      j["monitor"]["status"].get<std::string>().c_str(), r.status);
   EXPECT_GT(lost, 0.15 * offered);
   EXPECT_LT(lost, 0.25 * offered);
   EXPECT_EQ(r.status, 0) << r.err;
