@@ -24,7 +24,7 @@ MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe
     };
     states_.push_back(std::make_unique<StateReader>(
         participant_, cdds::topics::state(id), cdds::Qos::kLossless,
-        [this, id](const msg::AgentState& m) {
+        [this, id, index](const msg::AgentState& m) {
           StateFrame f;
           f.id = m.id();
           f.topic_id = id;
@@ -45,6 +45,8 @@ MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe
           {
             std::lock_guard<std::mutex> lock(mutex_);
             inbox_.states.push_back(f);
+            last_state_[index] = std::chrono::steady_clock::now();
+            last_stamp_[index] = std::max(last_stamp_[index], f.stamp_s);
           }
           cv_.notify_one();
         },
@@ -104,9 +106,22 @@ std::vector<int> MonitorNode::take_lost() {
       ++it;
       continue;
     }
-    if (states_[it->first]->matched() > 0) out.push_back(ids_[it->first]);
+    if (states_[it->first]->matched() > 0 && reported_.insert(it->first).second)
+      out.push_back(ids_[it->first]);
     it = lost_since_.erase(it);
   }
+  // Silence while the team goes on: in lockstep nothing moves unless every
+  // live vehicle answers, so an agent silent for seconds (wall) while a
+  // teammate's states moved a simulated second past its last one is gone (the
+  // simulator has cut its motors). Both conditions: the wall one keeps
+  // delivery jitter at a high real-time factor from counting, the simulated
+  // one a stall of the whole team.
+  double newest = -1.0;
+  for (const auto& [index, stamp] : last_stamp_) newest = std::max(newest, stamp);
+  for (const auto& [index, at] : last_state_)
+    if (now - at > kSilent && newest - last_stamp_[index] > kLag_s &&
+        reported_.insert(index).second)
+      out.push_back(ids_[index]);
   return out;
 }
 

@@ -9,6 +9,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <vector>
 
 #include "continuum.h"
@@ -40,9 +41,13 @@ class MonitorNode {
   /// matched a writer: from now on no sample of the team is missed.
   bool all_matched() const;
 
-  /// Agents whose state writer lost its liveliness at least 100 ms ago while
-  /// still matched: their process died (an orderly exit unmatches at once).
+  /// Agents whose process died: the state writer lost its liveliness at least
+  /// 100 ms ago while still matched (an orderly exit unmatches at once), or no
+  /// state came from it for kSilent (wall) while a teammate's states went on
+  /// for kLag_s of simulated time past its last one. Each id is returned once.
   std::vector<int> take_lost();
+  static constexpr std::chrono::milliseconds kSilent{2000};
+  static constexpr double kLag_s = 1.0;
 
  private:
   using StateReader = continuum::dds::Reader<msg::AgentState, msg::AgentStatePubSubType>;
@@ -58,6 +63,9 @@ class MonitorNode {
   continuum::dds::Participant participant_;
   std::vector<std::unique_ptr<StateReader>> states_;
   std::vector<int> ids_;  ///< agent of each state reader
+  std::map<std::size_t, std::chrono::steady_clock::time_point> last_state_;  ///< under mutex_
+  std::map<std::size_t, double> last_stamp_;  ///< newest state stamp per reader, under mutex_
+  std::set<std::size_t> reported_;
   std::unique_ptr<TruthReader> truth_;
   std::unique_ptr<MissionReader> mission_;
 };

@@ -8,12 +8,6 @@
 namespace continuum::monitor {
 namespace {
 
-// An agent whose states stopped while its teammates' went on for this much
-// simulated time is lost (its process died). DDS liveliness reports it sooner
-// when it works; this does not depend on it. Teammates publish the same state
-// ticks, so a live agent is never more than a tick behind.
-constexpr double kStateSilence_s = 1.0;
-
 std::string hex(std::uint64_t v) {
   char buf[32];
   std::snprintf(buf, sizeof buf, "0x%016llx", static_cast<unsigned long long>(v));
@@ -59,7 +53,6 @@ void Session::on_state(const StateFrame& f) {
     return;
   }
   clock_s_ = std::max(clock_s_.value_or(f.stamp_s), f.stamp_s);
-  last_stamp_[f.id] = std::max(last_stamp_[f.id], f.stamp_s);
   AgentFaults& af = faults_[f.id];
   if (f.using_fallback) {
     ++af.fallback_states;
@@ -119,12 +112,6 @@ void Session::consume(const Sample& s) {
 }
 
 void Session::process() {
-  if (clock_s_ && !flight_ended_)
-    for (const auto& [id, stamp] : last_stamp_) {
-      const auto it = live_.find(id);
-      if (it == live_.end() || it->second.mission_complete) continue;
-      if (*clock_s_ - stamp > kStateSilence_s) on_agent_lost(id);
-    }
   for (Sample& s : assembler_.take_ready()) backlog_.push_back(std::move(s));
   if (phase_.mission_start_time_s()) {
     while (!backlog_.empty()) {

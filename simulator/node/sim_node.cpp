@@ -103,12 +103,16 @@ void SimNode::on_lost(std::size_t index) {
 void SimNode::check_silent() {
   const auto limit = std::chrono::duration<double>(kSilentLeases * cfg_.faults.liveliness_lease_s);
   const auto now = Clock::now();
-  for (auto& v : vehicles_)
-    if (!v.lost && !v.done && v.answered_tick != current_tick_ && now - v.last_answer > limit) {
+  for (auto& v : vehicles_) {
+    // In lockstep the clock starts with this tick's frames: while the
+    // simulator itself waited for a dead teammate nobody could answer.
+    const auto since = opt_.realtime ? v.last_answer : std::max(v.last_answer, tick_sent_);
+    if (!v.lost && !v.done && v.answered_tick != current_tick_ && now - since > limit) {
       v.lost = true;
       std::fprintf(stderr, "continuum-sim: agent %d silent for %.3f s\n", v.id,
-                   std::chrono::duration<double>(now - v.last_answer).count());
+                   std::chrono::duration<double>(now - since).count());
     }
+  }
 }
 
 std::size_t SimNode::live_vehicles() const {
@@ -213,6 +217,10 @@ bool SimNode::run(const std::atomic<bool>& stop) {
     }
     if (is_state_tick(k, rate, state_rate)) publish_truth();
     const auto sent = Clock::now();
+    {
+      std::lock_guard<std::mutex> tick_lock(mutex_);
+      tick_sent_ = sent;
+    }
     publish_sensors();
     std::unique_lock<std::mutex> lock(mutex_);
     if (opt_.realtime) {

@@ -93,7 +93,10 @@ class SimNode {
   std::size_t answers_ = 0;  ///< commands in for the current tick
   std::uint64_t current_tick_ = 0;
   std::atomic<bool> have_mission_{false};
-  std::atomic<bool> started_{false};  ///< ticking: a lost command writer is a dead agent
+  std::atomic<bool> started_{false};
+  std::chrono::steady_clock::time_point
+      tick_sent_{};  ///< this tick's frames went out (mutex_)  ///< ticking: a lost command writer
+                     ///< is a dead agent
   SimStats stats_;
   msg::SensorFrame frame_;  // reused: GroundTruth/SensorFrame are large-ish
   msg::GroundTruth truth_msg_;

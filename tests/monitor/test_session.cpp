@@ -170,15 +170,19 @@ TEST(Session, HostileStatesAreRejectedPerReasonAndNeverJudged) {
   }
 }
 
-// An agent whose states stop (its process died) while the others fly on is
-// lost one simulated second later: judged without it, the flight still ends,
-// and the verdict cannot be "held".
+// An agent whose states stop (its process died) while the others fly on:
+// once lost, judged without it, the flight still ends, and the verdict cannot
+// be "held".
 TEST(Session, AnAgentWhoseStatesStopIsLostAndTheFlightEnds) {
   const auto cfg = cm::testing::team_config();
   cm::Session s(cfg, {});
   Flight f;
   const int victim = s.evaluator().ids().back();
   f.sends = [&](int id, double t) { return id != victim || t < 2.0; };
+  // The node says so a second later (continuum-monitor: wall-clock silence or liveliness).
+  f.inject = [&](cm::Session& session, std::uint64_t, double t) {
+    if (t >= 3.0) session.on_agent_lost(victim);
+  };
   fly(s, f);
   EXPECT_TRUE(s.flight_ended());
   const auto v = s.finish(false, false);
@@ -186,7 +190,7 @@ TEST(Session, AnAgentWhoseStatesStopIsLostAndTheFlightEnds) {
   const auto j = s.summary_json(v);
   ASSERT_TRUE(j["lost_agents"].contains(std::to_string(victim))) << j.dump(2);
   const double at = j["lost_agents"][std::to_string(victim)].get<double>();
-  EXPECT_GT(at, 3.0);  // its last state at ~2.0 s, lost 1 s of team time later
+  EXPECT_GT(at, 2.9);  // the monitor's clock when it was told
   EXPECT_LT(at, 3.1);
   // Judged all along (every sample of the 3 s mission phase at 400/7 Hz),
   // from its loss on without its states.

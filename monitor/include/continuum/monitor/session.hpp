@@ -51,7 +51,8 @@ class Session {
   void on_state(const StateFrame& f);
   void on_truth(const TruthFrame& f);
   const RejectCounts& rejected() const { return rejected_; }
-  /// Agent `id`'s process died (its state writer's liveliness was lost): the
+  /// Agent `id`'s process died (the node decides: liveliness, or its states
+  /// stopped while the rest of the team's go on, in wall time): the
   /// flight goes on being judged without its states, the flight ends when the
   /// others are done, and the verdict cannot be "held".
   void on_agent_lost(int id);
@@ -102,8 +103,7 @@ class Session {
   std::set<int> team_ids_;
   RejectCounts rejected_;
   std::optional<double> clock_s_;
-  std::map<int, double> lost_at_;     ///< agent -> the monitor's clock when it was lost
-  std::map<int, double> last_stamp_;  ///< newest accepted state stamp per agent
+  std::map<int, double> lost_at_;  ///< agent -> the monitor's clock when it was lost
   /// Per agent, from its states: what the faults did (summary "faults").
   struct AgentFaults {
     std::uint64_t fallback_states = 0;       ///< states with using_fallback
