@@ -19,6 +19,7 @@ double ramp(double t_s) { return std::clamp(t_s / kDescentRampS, 0.0, 1.0); }
 
 FlightStack::FlightStack(int id, const TeamConfig& cfg)
     : cp_(cfg.control),
+      mocap_loss_land_s_(cfg.faults.mocap_loss_land_s),
       vehicle_(cfg.sim.vehicle),
       altitude_m_(cfg.team.altitude_m),
       nominal_dt_s_(1.0 / cfg.sim.control_rate_hz),
@@ -61,7 +62,18 @@ void FlightStack::failsafe() {
 }
 
 bool FlightStack::mission_complete() const {
-  return modes_.mode() == FlightMode::kLanded && flew_plan_;
+  return modes_.mode() == FlightMode::kLanded && (flew_plan_ || abort_at_s_.has_value());
+}
+
+void FlightStack::abort_plan() {
+  if (abort_at_s_) return;
+  const double t = last_t_s_.value_or(0.0);
+  abort_at_s_ = t;
+  if (modes_.mode() == FlightMode::kMission && t0_s_) {
+    frozen_tau_s_ = t - *t0_s_;
+  } else if (modes_.mode() == FlightMode::kTakeoff || modes_.mode() == FlightMode::kHold) {
+    land();
+  }
 }
 
 void FlightStack::start_takeoff(double t_s, const StateEstimate& est) {
@@ -123,9 +135,14 @@ bool FlightStack::touchdown(double t_s, double dt_s, const StateEstimate& est, d
 }
 
 PositionSetpoint FlightStack::mission_setpoint(double t_s, bool* fallback, Vec3* global) {
-  const double tau = t_s - t0_s_.value_or(t_s);
+  const double tau = frozen_tau_s_ ? *frozen_tau_s_ : t_s - t0_s_.value_or(t_s);
   status_.plan_time_s = tau;
-  const PositionSetpoint g = guidance_.global(tau);
+  PositionSetpoint g = guidance_.global(tau);
+  if (frozen_tau_s_) {
+    // Holding the formation: where the plan was, at rest.
+    g.velocity_m_s.setZero();
+    g.acceleration_m_s2.setZero();
+  }
   *global = g.position_m;
   *fallback = false;
   if (tau < 0.0 || !neighbors_) return g;
@@ -151,6 +168,15 @@ MotorCommand FlightStack::update(double t_s, const ImuSample& imu) {
   const double mocap_age = estimator_->has_mocap() ? t_s - estimator_->last_mocap_stamp_s()
                                                    : std::numeric_limits<double>::infinity();
 
+  // Mocap lost for longer than the estimator can bridge: nothing tells the
+  // vehicle where it is, so it stops flying the plan and comes down level.
+  const FlightMode before = modes_.mode();
+  const bool flying = (before == FlightMode::kTakeoff && takeoff_started_) ||
+                      before == FlightMode::kHold || before == FlightMode::kMission ||
+                      before == FlightMode::kLand;
+  if (flying && mocap_age > mocap_loss_land_s_ && modes_.command(Command::kFailsafe, t_s))
+    status_.mocap_lost = true;
+
   // Entry actions of modes that commands changed since the last tick.
   if (modes_.mode() != entered_) enter_mode(modes_.mode(), t_s, est);
 
@@ -166,6 +192,8 @@ MotorCommand FlightStack::update(double t_s, const ImuSample& imu) {
         const double tau = t_s - *t0_s_;
         if (tau >= guidance_.plan_duration_s()) plan_finished_ = true;
         in.mission_done = cp_.auto_land && tau >= guidance_.plan_duration_s() + cp_.land_delay_s;
+        // Aborted: hold the frozen formation, then land with the team.
+        if (abort_at_s_ && t_s >= *abort_at_s_ + kAbortHold_s) in.mission_done = true;
       }
       break;
     case FlightMode::kLand:
@@ -173,6 +201,13 @@ MotorCommand FlightStack::update(double t_s, const ImuSample& imu) {
       break;
     case FlightMode::kFailsafe:
       in.touchdown = touchdown(t_s, dt, est, cp_.failsafe_descent_m_s);
+      // Without a fix the land detector cannot see the ground: the open-loop
+      // descent is declared landed once it has had time to come down from well
+      // above the flight altitude (motors off rather than pushing forever).
+      if (mocap_age > cp_.mocap_reset_s &&
+          t_s - modes_.mode_since_s() >
+              (1.5 * altitude_m_ + 0.5) / cp_.failsafe_descent_m_s + kDescentRampS)
+        in.touchdown = true;
       break;
     case FlightMode::kIdle:
     case FlightMode::kHold:

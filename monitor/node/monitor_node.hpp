@@ -6,8 +6,10 @@
 
 #include <chrono>
 #include <condition_variable>
+#include <map>
 #include <memory>
 #include <mutex>
+#include <set>
 #include <vector>
 
 #include "continuum.h"
@@ -27,7 +29,8 @@ struct Inbox {
 class MonitorNode {
  public:
   /// subscribe_truth false: no ground-truth reader at all (--no-truth).
-  MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth);
+  /// lease_s: the agents' liveliness lease (faults.liveliness_lease).
+  MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth, double lease_s);
   MonitorNode(const MonitorNode&) = delete;
   MonitorNode& operator=(const MonitorNode&) = delete;
 
@@ -38,6 +41,14 @@ class MonitorNode {
   /// matched a writer: from now on no sample of the team is missed.
   bool all_matched() const;
 
+  /// Agents whose process died: the state writer lost its liveliness at least
+  /// 100 ms ago while still matched (an orderly exit unmatches at once), or no
+  /// state came from it for kSilent (wall) while a teammate's states went on
+  /// for kLag_s of simulated time past its last one. Each id is returned once.
+  std::vector<int> take_lost();
+  static constexpr std::chrono::milliseconds kSilent{2000};
+  static constexpr double kLag_s = 1.0;
+
  private:
   using StateReader = continuum::dds::Reader<msg::AgentState, msg::AgentStatePubSubType>;
   using TruthReader = continuum::dds::Reader<msg::GroundTruth, msg::GroundTruthPubSubType>;
@@ -46,10 +57,15 @@ class MonitorNode {
   std::mutex mutex_;
   std::condition_variable cv_;
   Inbox inbox_;
+  std::map<std::size_t, std::chrono::steady_clock::time_point> lost_since_;  ///< reader index
   // Declared after the queue and before the readers: readers go first, the
   // participant last, and no callback outlives the queue.
   continuum::dds::Participant participant_;
   std::vector<std::unique_ptr<StateReader>> states_;
+  std::vector<int> ids_;  ///< agent of each state reader
+  std::map<std::size_t, std::chrono::steady_clock::time_point> last_state_;  ///< under mutex_
+  std::map<std::size_t, double> last_stamp_;  ///< newest state stamp per reader, under mutex_
+  std::set<std::size_t> reported_;
   std::unique_ptr<TruthReader> truth_;
   std::unique_ptr<MissionReader> mission_;
 };

@@ -31,6 +31,8 @@ struct AgentStatus {
   double plan_time_s = 0.0;             ///< tau = t - t0 in mission (negative before t0), else 0
   double mocap_age_s = 0.0;             ///< now minus the stamp of the latest mocap sample
   std::uint32_t rejected_commands = 0;  ///< commands not valid in the mode they came in
+  /// Failsafe entered because no mocap fix came for faults.mocap_loss_land.
+  bool mocap_lost = false;
   bool motors_saturated = false;
 };
 
@@ -51,12 +53,19 @@ class FlightStack {
   void start_mission(double t0_s);
   void land();
   void failsafe();
+  /// A leader is lost: the plan stops where it is (plan time frozen, so the
+  /// team holds its current formation) and, after kAbortHold_s, the vehicle
+  /// lands. Landed after an abort counts as done (mission_complete()), so the
+  /// team's flight ends. Before the mission it simply lands.
+  void abort_plan();
+  bool plan_aborted() const { return abort_at_s_.has_value(); }
+  static constexpr double kAbortHold_s = 1.0;
 
   /// One control tick at time t_s; imu is this tick's sample.
   MotorCommand update(double t_s, const ImuSample& imu);
 
   const AgentStatus& status() const { return status_; }
-  bool mission_complete() const;  ///< landed after flying the plan to its end
+  bool mission_complete() const;  ///< landed after flying the plan to its end (or aborting it)
 
   int id() const { return guidance_.id(); }
   FlightMode mode() const { return modes_.mode(); }
@@ -72,6 +81,7 @@ class FlightStack {
   bool touchdown(double t_s, double dt_s, const StateEstimate& est, double descent_m_s);
 
   ControlParams cp_;
+  double mocap_loss_land_s_;  ///< faults.mocap_loss_land
   VehicleParams vehicle_;
   double altitude_m_;
   double nominal_dt_s_;
@@ -97,6 +107,8 @@ class FlightStack {
   bool plan_finished_ = false;
   bool flew_plan_ = false;  // plan_finished_ held when the vehicle touched down
   bool last_saturated_ = false;
+  std::optional<double> abort_at_s_;  ///< time abort_plan() took effect
+  std::optional<double> frozen_tau_s_;
 
   AgentStatus status_;
 };
