@@ -50,7 +50,7 @@ void apply_preset(EndpointQos& q, Qos qos, int keep_all_samples) {
       // itself (the simulator re-sends the frame, the agent re-answers), and
       // reliability's heartbeats and acknacks were the largest per-tick cost:
       // dropping them took the five-vehicle lockstep flight from about 5x to
-      // about 9x real time here (docs/topics.md, bench_rtf).
+      // about 9x real time here with data-sharing (docs/topics.md).
       q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
       q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
       q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
