@@ -7,7 +7,7 @@
          fastdds discovery -i 0 -l 0.0.0.0 -p 11811
      and replace 127.0.0.1 with that machine's address on every other machine.
      The prefix is the one `fastdds discovery -i 0` takes (server id 0).
-     continuum-launch --discovery-server does not use this file: it starts its
+     continuum-launch with its discovery-server option does not use this file: it starts its
      own server on a free port and points every process at it through
      ROS_DISCOVERY_SERVER. -->
 <dds>
@@ -45,11 +45,5 @@
         </builtin>
       </rtps>
     </participant>
-    <data_writer profile_name="continuum_discovery_client_writer" is_default_profile="true">
-      <qos><data_sharing><kind>OFF</kind></data_sharing></qos>
-    </data_writer>
-    <data_reader profile_name="continuum_discovery_client_reader" is_default_profile="true">
-      <qos><data_sharing><kind>OFF</kind></data_sharing></qos>
-    </data_reader>
   </profiles>
 </dds>

@@ -1,11 +1,12 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- Multi-host Fast DDS profile: UDPv4 on every interface and nothing else, for
      a team spread over machines, containers or network namespaces
-     (docs/deploy.md). Shared memory is off (no SHM transport, no data-sharing),
+     (docs/deploy.md). Shared memory is off (no SHM transport; the programs never use
+     data-sharing, docs/topics.md),
      so every sample crosses the network even between processes that happen to
      share a host; discovery is the standard multicast SPDP on the domain's
      ports. Load it with FASTRTPS_DEFAULT_PROFILES_FILE=config/dds_multihost.xml
-     or --dds-profile config/dds_multihost.xml on every program. -->
+     or each program's dds-profile command-line option. -->
 <dds>
   <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
     <transport_descriptors>
@@ -30,13 +31,5 @@
         </builtin>
       </rtps>
     </participant>
-    <!-- The message types are plain, so Fast DDS would use data-sharing (shared
-         memory) between processes it considers on one host. -->
-    <data_writer profile_name="continuum_multihost_writer" is_default_profile="true">
-      <qos><data_sharing><kind>OFF</kind></data_sharing></qos>
-    </data_writer>
-    <data_reader profile_name="continuum_multihost_reader" is_default_profile="true">
-      <qos><data_sharing><kind>OFF</kind></data_sharing></qos>
-    </data_reader>
   </profiles>
 </dds>

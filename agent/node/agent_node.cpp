@@ -49,8 +49,9 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
   }
   // Every leader's state, to notice a lost leader: its states stop. (Not a
   // lockstep input: nothing waits for them, and the limit below is 100 ticks.)
+  // A leader among the in-neighbours is watched by its in-neighbour reader.
   for (int l : cfg.leader_ids()) {
-    if (l == id) continue;
+    if (l == id || pending_.count(l)) continue;
     leaders_.push_back(std::make_unique<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>(
         participant_, dds::topics::state(l), dds::Qos::kLossless,
         [this, l](const msg::AgentState& s) {
@@ -152,26 +153,26 @@ void AgentNode::check_fingerprint(std::uint64_t theirs, const std::string& who) 
 }
 
 std::optional<std::string> AgentNode::config_mismatch() const {
-  std::lock_guard<std::mutex> lock(const_cast<std::mutex&>(mutex_));
+  std::lock_guard<std::mutex> lock(mutex_);
   return mismatch_;
 }
 
 std::uint64_t AgentNode::link_offered() const {
-  std::lock_guard<std::mutex> lock(const_cast<std::mutex&>(mutex_));
+  std::lock_guard<std::mutex> lock(mutex_);
   std::uint64_t n = 0;
   for (const auto& [j, l] : links_) n += l.offered();
   return n;
 }
 
 std::uint64_t AgentNode::link_lost() const {
-  std::lock_guard<std::mutex> lock(const_cast<std::mutex&>(mutex_));
+  std::lock_guard<std::mutex> lock(mutex_);
   std::uint64_t n = 0;
   for (const auto& [j, l] : links_) n += l.lost();
   return n;
 }
 
 RejectCounts AgentNode::rejected_states() const {
-  std::lock_guard<std::mutex> lock(const_cast<std::mutex&>(mutex_));
+  std::lock_guard<std::mutex> lock(mutex_);
   return state_rejects_;
 }
 
@@ -186,6 +187,8 @@ void AgentNode::on_neighbor_sample(int j, const msg::AgentState& s) {
     return;
   }
   check_fingerprint(s.config_fingerprint(), "agent " + std::to_string(j));
+  if (cfg_.agent(j).role == Role::kLeader)
+    leader_stamp_[j] = std::max(leader_stamp_[j], sample.stamp_s);
   dead_neighbors_.erase(j);
   // Received, so the lockstep wait for this tick is over either way; the
   // impaired link then decides whether the stack ever sees it.
@@ -355,14 +358,9 @@ void AgentNode::publish_state(std::uint64_t tick) {
   state_msg_.using_fallback(s.using_fallback);
   state_msg_.mission_complete(stack_.mission_complete());
   state_msg_.config_fingerprint(cfg_.fingerprint);
-  {
-    std::lock_guard<std::mutex> lock(mutex_);
-    std::uint64_t lost = 0;
-    for (const auto& [j, l] : links_) lost += l.lost();
-    state_msg_.link_lost(static_cast<std::uint32_t>(lost));
-    state_msg_.rejected_samples(
-        static_cast<std::uint32_t>(state_rejects_.total() + sensor_rejects_.total()));
-  }
+  state_msg_.link_lost(static_cast<std::uint32_t>(link_lost()));
+  state_msg_.rejected_samples(
+      static_cast<std::uint32_t>(rejected_states().total() + sensor_rejects_.total()));
   state_->write(state_msg_);
 }
 
@@ -395,7 +393,7 @@ void AgentNode::run(const std::atomic<bool>& stop) {
       std::unique_lock<std::mutex> lock(mutex_);
       if (mismatch_) break;
       // The simulator died: frames stopped before this vehicle's flight was
-      // done (a live simulator sends a frame at least every 0.5 s, re-sending
+      // done (a live simulator sends a frame at least every 0.1 s, re-sending
       // one that got no answer). Liveliness lost while still matched says so
       // after one lease of silence; silence alone after four (Fast DDS 2.9.1
       // was seen to report a live simulator's liveliness as lost).

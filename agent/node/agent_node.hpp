@@ -92,7 +92,7 @@ class AgentNode {
   std::mutex step_mutex_;  ///< one frame at a time, whichever thread takes it
   std::atomic<std::uint64_t> frames_seen_{0};
   bool running_ = false;
-  std::mutex mutex_;
+  mutable std::mutex mutex_;
   std::condition_variable cv_;
   std::deque<msg::SensorFrame> frames_;
   /// Per in-neighbour: received states not yet given to the stack, as (tick, state).
@@ -117,8 +117,10 @@ class AgentNode {
   std::map<int, LinkChannel> links_;  ///< under mutex_: per in-neighbour
   /// Per in-neighbour: simulated time from which each pending state may be used.
   std::map<int, std::deque<double>> release_;
-  /// Leaders other than this agent: their states' newest stamp, to tell a lost
-  /// leader (the team then holds its formation and lands).
+  /// Leaders other than this agent and not already among its in-neighbour
+  /// readers: their states' newest stamp (leader_stamp_, also kept by the
+  /// in-neighbour readers for leaders among them), to tell a lost leader (the
+  /// team then holds its formation and lands).
   std::vector<std::unique_ptr<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>> leaders_;
   std::map<int, double> leader_stamp_;  ///< under mutex_
   std::optional<int> lost_leader_;

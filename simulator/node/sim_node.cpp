@@ -26,7 +26,7 @@ using Clock = std::chrono::steady_clock;
 // lost even if DDS did not say so: Fast DDS 2.9.1 was seen not to report a
 // killed agent's lost liveliness with five teammates on the domain. A live
 // agent answers a tick in milliseconds (the simulator re-sends the frame every
-// 0.5 s), but a follower may legitimately wait up to its neighbour wait (2 s,
+// 0.1 s), but a follower may legitimately wait up to its neighbour wait (2 s,
 // continuum-agent's default) for a teammate that died: the limit is twice that.
 constexpr double kSilentLeases = 8.0;
 
@@ -122,7 +122,6 @@ std::size_t SimNode::live_vehicles() const {
 }
 
 void SimNode::cut_lost_vehicles() {
-  std::lock_guard<std::mutex> lock(mutex_);
   for (auto& v : vehicles_) {
     if (!v.lost || v.motors_cut) continue;
     v.motors_cut = true;
@@ -219,12 +218,9 @@ bool SimNode::run(const std::atomic<bool>& stop) {
     }
     if (is_state_tick(k, rate, state_rate)) publish_truth();
     const auto sent = Clock::now();
-    {
-      std::lock_guard<std::mutex> tick_lock(mutex_);
-      tick_sent_ = sent;
-    }
     publish_sensors();
     std::unique_lock<std::mutex> lock(mutex_);
+    tick_sent_ = sent;
     if (opt_.realtime) {
       const auto deadline = wall0 + std::chrono::duration_cast<Clock::duration>(period * (k + 1));
       cv_.wait_until(lock, deadline, [&] { return stop.load(); });
@@ -263,8 +259,8 @@ bool SimNode::run(const std::atomic<bool>& stop) {
       // A lost vehicle cannot say it is done; the others finishing ends the flight.
       all_done = all_done && (v.done || v.lost);
     }
-    lock.unlock();
     cut_lost_vehicles();
+    lock.unlock();
     if (all_done) {
       stats_.flight_done = true;
       break;

@@ -78,7 +78,7 @@ class SimNode {
   void on_command(std::size_t index, const msg::MotorCommand& c);
   void on_lost(std::size_t index);
   /// Stops the motors of newly lost vehicles (run thread: the world is not shared).
-  void cut_lost_vehicles();
+  void cut_lost_vehicles();           ///< under mutex_
   std::size_t live_vehicles() const;  ///< under mutex_
   /// Marks vehicles silent for faults.liveliness_lease x kSilentLeases (wall) lost.
   void check_silent();  ///< under mutex_
@@ -96,10 +96,8 @@ class SimNode {
   std::size_t answers_ = 0;  ///< commands in for the current tick
   std::uint64_t current_tick_ = 0;
   std::atomic<bool> have_mission_{false};
-  std::atomic<bool> started_{false};
-  std::chrono::steady_clock::time_point
-      tick_sent_{};  ///< this tick's frames went out (mutex_)  ///< ticking: a lost command writer
-                     ///< is a dead agent
+  std::atomic<bool> started_{false};  ///< ticking: a lost command writer is a dead agent
+  std::chrono::steady_clock::time_point tick_sent_{};  ///< this tick's frames went out (mutex_)
   SimStats stats_;
   msg::SensorFrame frame_;  // reused: GroundTruth/SensorFrame are large-ish
   msg::GroundTruth truth_msg_;

@@ -1,10 +1,7 @@
 // continuum-launch: starts a team (sim, agents, monitor), sends the
 // MissionCommand, waits for the monitor's verdict and tears everything down.
 // Exit statuses and the flow are described in docs/launch.md.
-#include <fcntl.h>
 #include <poll.h>
-#include <spawn.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -204,20 +201,13 @@ int Launcher::plot(const std::string& bin_dir, const std::string& log) {
 // effort: without the tool, or if it fails, the run goes on (Fast DDS 2.9
 // itself recovers ports whose owner died, this only keeps /dev/shm small).
 void clean_dead_shm() {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, STDIN_FILENO, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, "/dev/null", O_WRONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, "/dev/null", O_WRONLY, 0);
-  char arg0[] = "fastdds", arg1[] = "shm", arg2[] = "clean";
-  char* argv[] = {arg0, arg1, arg2, nullptr};
-  pid_t pid = 0;
-  if (posix_spawnp(&pid, "fastdds", &fa, nullptr, argv, environ) == 0) {
-    int st = 0;
-    while (::waitpid(pid, &st, 0) < 0 && errno == EINTR) {
-    }
+  const std::string exe = cl::find_executable("fastdds", "");
+  if (exe.empty()) return;
+  try {
+    cl::Child c = cl::Child::spawn({"fastdds shm clean", {exe, "shm", "clean"}, {}});
+    while (!c.poll()) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  } catch (const cl::SpawnError&) {
   }
-  posix_spawn_file_actions_destroy(&fa);
 }
 
 int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds_profile,
