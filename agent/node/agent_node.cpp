@@ -19,13 +19,33 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
                      const AgentNodeOptions& opt)
     : id_(id), cfg_(cfg), opt_(opt), stack_(id, cfg), participant_(participant) {
   for (const AgentSpec& a : cfg.agents) team_ids_.insert(a.id);
-  // Liveliness on everything this agent writes: the simulator and teammates
-  // learn that it died within one lease, not the 20 s participant lease.
-  const dds::Watch offered{0.0, cfg.faults.liveliness_lease_s, {}, {}};
+  const double lease_s = cfg.faults.liveliness_lease_s;
+  // Every periodic stream carries a DEADLINE (wall clock) sized to its rate,
+  // the same on both ends so that they match (docs/topics.md).
+  const double control_deadline_s = deadline_s(cfg.faults, cfg.sim.control_rate_hz);
+  const double state_deadline_s = deadline_s(cfg.faults, cfg.control.mocap_rate_hz);
+  // The simulator and teammates learn that this process died within one lease.
+  alive_ = std::make_unique<dds::AliveToken>(participant_, dds::topics::alive(id), lease_s);
   command_ = std::make_unique<dds::Writer<msg::MotorCommand, msg::MotorCommandPubSubType>>(
-      participant_, dds::topics::command(id), dds::Qos::kStream, offered);
+      participant_, dds::topics::command(id), dds::Qos::kStream,
+      dds::Watch{control_deadline_s, {}});
   state_ = std::make_unique<dds::Writer<msg::AgentState, msg::AgentStatePubSubType>>(
-      participant_, dds::topics::state(id), dds::Qos::kLossless, offered);
+      participant_, dds::topics::state(id), dds::Qos::kLossless, dds::Watch{state_deadline_s, {}});
+  auto watch_teammate = [this, lease_s](int j) {
+    // A teammate whose process died sends nothing more: no lockstep wait for it.
+    watches_.push_back(std::make_unique<dds::AliveWatch>(
+        participant_, dds::topics::alive(j), lease_s, [this, j](bool alive) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (alive) {
+            dead_neighbors_.erase(j);
+          } else {
+            dead_neighbors_.insert(j);
+            std::fprintf(stderr, "continuum-agent %d: agent %d: liveliness lost (%.3f s lease)\n",
+                         id_, j, cfg_.faults.liveliness_lease_s);
+          }
+          cv_.notify_all();
+        }));
+  };
   // In-neighbours only, one reader per neighbour topic: local communication is
   // enforced by what this process subscribes to, not by filtering.
   const AgentSpec& me = cfg.agent(id);
@@ -37,14 +57,8 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
           std::make_unique<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>(
               participant_, dds::topics::state(j), dds::Qos::kLossless,
               [this, j](const msg::AgentState& s) { on_neighbor_sample(j, s); },
-              dds::Watch{0.0, cfg.faults.liveliness_lease_s, {}, [this, j](bool alive) {
-                           std::lock_guard<std::mutex> lock(mutex_);
-                           if (alive)
-                             dead_neighbors_.erase(j);
-                           else
-                             dead_neighbors_.insert(j);
-                           cv_.notify_all();
-                         }}));
+              dds::Watch{state_deadline_s, [this, j] { on_state_deadline(j); }}));
+      watch_teammate(j);
     }
   }
   // Every leader's state, to notice a lost leader: its states stop. (Not a
@@ -59,8 +73,9 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
           if (check_state(sample, l, team_ids_, cfg_.faults.samples, std::nullopt)) return;
           std::lock_guard<std::mutex> lock(mutex_);
           leader_stamp_[l] = std::max(leader_stamp_[l], sample.stamp_s);
+          silent_.erase(l);
         },
-        dds::Watch{0.0, cfg.faults.liveliness_lease_s, {}, {}}));
+        dds::Watch{state_deadline_s, [this, l] { on_state_deadline(l); }}));
   }
   mission_ = std::make_unique<dds::Reader<msg::MissionCommand, msg::MissionCommandPubSubType>>(
       participant_, dds::topics::mission(), dds::Qos::kLatched,
@@ -89,18 +104,57 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
         }
         handle(f);
       },
-      dds::Watch{0.0, cfg.faults.liveliness_lease_s, {}, [this](bool alive) {
+      dds::Watch{control_deadline_s, [this] {
                    std::lock_guard<std::mutex> lock(mutex_);
-                   sim_lost_at_ = alive ? std::nullopt : std::optional(Clock::now());
-                   cv_.notify_all();
+                   if (flying()) ++sensor_deadlines_missed_;
                  }});
+  sim_alive_ = std::make_unique<dds::AliveWatch>(
+      participant_, dds::topics::sim_alive(), lease_s, [this](bool alive) {
+        std::lock_guard<std::mutex> lock(mutex_);
+        sim_lost_at_ = alive ? std::nullopt : std::optional(Clock::now());
+        cv_.notify_all();
+      });
+}
+
+bool AgentNode::flying() const { return took_off_ && !done_.load() && !sim_lost_.load(); }
+
+void AgentNode::on_state_deadline(int j) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  // Before take-off and after this vehicle's flight, teammates' streams may
+  // rightly pause (the simulator stops ticking when everyone is done).
+  if (!flying()) return;
+  ++state_deadlines_missed_[j];
+  // Real time: the stream is late by a deadline, so the teammate is silent
+  // now; the next step stops using it (and a leader is lost). In lockstep
+  // wall time is not simulated time: the miss is counted only, and the flight
+  // depends on simulated time alone (repeatable runs).
+  if (!opt_.lockstep) silent_.insert(j);
 }
 
 AgentNode::~AgentNode() {
   sensors_.reset();
+  sim_alive_.reset();
   mission_.reset();
   neighbors_.clear();
   leaders_.clear();
+  watches_.clear();
+}
+
+std::uint64_t AgentNode::deadlines_missed() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::uint64_t n = sensor_deadlines_missed_;
+  for (const auto& [j, k] : state_deadlines_missed_) n += k;
+  return n;
+}
+
+std::map<int, std::uint64_t> AgentNode::state_deadlines_missed() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return state_deadlines_missed_;
+}
+
+std::uint64_t AgentNode::sensor_deadlines_missed() const {
+  std::lock_guard<std::mutex> lock(mutex_);
+  return sensor_deadlines_missed_;
 }
 
 namespace {
@@ -190,6 +244,7 @@ void AgentNode::on_neighbor_sample(int j, const msg::AgentState& s) {
   if (cfg_.agent(j).role == Role::kLeader)
     leader_stamp_[j] = std::max(leader_stamp_[j], sample.stamp_s);
   dead_neighbors_.erase(j);
+  silent_.erase(j);
   // Received, so the lockstep wait for this tick is over either way; the
   // impaired link then decides whether the stack ever sees it.
   latest_tick_[j] = s.tick();
@@ -249,6 +304,7 @@ void AgentNode::feed_neighbors(std::uint64_t up_to_tick, double now_s,
       } else {
         if (release.front() > now_s) break;
         stack_.on_neighbor(n);
+        dropped_.erase(j);
       }
       q.pop_front();
       release.pop_front();
@@ -283,16 +339,23 @@ void AgentNode::step(const msg::SensorFrame& f) {
     // its formation and lands together (each agent decides on its own, from
     // the same states, within a state period of the others).
     if (took_off_ && !lost_leader_ && stack_.mode() != FlightMode::kLanded)
-      for (const auto& [l, stamp] : leader_stamp_)
-        if (t - stamp > cfg_.control.neighbor_timeout_s) {
+      for (const auto& [l, stamp] : leader_stamp_) {
+        const bool by_deadline = silent_.count(l) > 0;
+        if (by_deadline || t - stamp > cfg_.control.neighbor_timeout_s) {
           lost_leader_ = l;
           stack_.abort_plan();
           std::fprintf(stderr,
-                       "continuum-agent %d: leader %d lost (no state for %.3f s) at t = %.3f s: "
-                       "holding the formation, then landing\n",
-                       id_, l, t - stamp, t);
+                       "continuum-agent %d: leader %d lost (%s; last state %.3f s ago) at t = "
+                       "%.3f s: holding the formation, then landing\n",
+                       id_, l, by_deadline ? "its state DEADLINE was missed" : "no state",
+                       t - stamp, t);
           break;
         }
+      }
+    // Real time: an in-neighbour whose state DEADLINE passed is not used
+    // until it is heard again (the follower flies its global position).
+    for (int j : silent_)
+      if (pending_.count(j) && dropped_.insert(j).second) stack_.on_neighbor_lost(j);
     if (f.tick() > 0) {
       const double rate = cfg_.sim.control_rate_hz;
       const double state_rate = cfg_.control.mocap_rate_hz;
@@ -359,6 +422,7 @@ void AgentNode::publish_state(std::uint64_t tick) {
   state_msg_.mission_complete(stack_.mission_complete());
   state_msg_.config_fingerprint(cfg_.fingerprint);
   state_msg_.link_lost(static_cast<std::uint32_t>(link_lost()));
+  state_msg_.deadlines_missed(static_cast<std::uint32_t>(deadlines_missed()));
   state_msg_.rejected_samples(
       static_cast<std::uint32_t>(rejected_states().total() + sensor_rejects_.total()));
   state_->write(state_msg_);

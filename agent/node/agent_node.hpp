@@ -18,6 +18,7 @@
 #include "continuum/agent/flight_stack.hpp"
 #include "continuum/agent/link_channel.hpp"
 #include "continuum/config.hpp"
+#include "continuum/dds/alive.hpp"
 #include "continuum/dds/dds.hpp"
 #include "continuum/sample_check.hpp"
 #include "continuumPubSubTypes.h"
@@ -66,6 +67,11 @@ class AgentNode {
   double sim_silent_s() const { return sim_silent_s_; }  ///< wall time without a frame then
   /// The leader whose loss made this agent abort the plan, if any.
   std::optional<int> lost_leader() const { return lost_leader_; }
+  /// DEADLINEs missed while this vehicle flew: per teammate whose states it
+  /// reads (in-neighbours, leaders), and of its own sensor frames.
+  std::map<int, std::uint64_t> state_deadlines_missed() const;
+  std::uint64_t sensor_deadlines_missed() const;
+  std::uint64_t deadlines_missed() const;  ///< the sum of both
 
  private:
   void handle(const msg::SensorFrame& f);  ///< dedupe, then step; serialised
@@ -76,6 +82,8 @@ class AgentNode {
   void reject_state(int j, SampleReject r, int claimed_id);              ///< under mutex_
   void check_fingerprint(std::uint64_t theirs, const std::string& who);  ///< under mutex_
   void take_sensors(const msg::SensorFrame& f);  ///< validated mocap, attitude, IMU
+  void on_state_deadline(int j);                 ///< DDS thread: j's state is late
+  bool flying() const;                           ///< under mutex_: taken off, not done
 
   int id_;
   const TeamConfig& cfg_;
@@ -83,6 +91,7 @@ class AgentNode {
   FlightStack stack_;
   dds::Participant& participant_;
 
+  std::unique_ptr<dds::AliveToken> alive_;
   std::unique_ptr<dds::Writer<msg::MotorCommand, msg::MotorCommandPubSubType>> command_;
   std::unique_ptr<dds::Writer<msg::AgentState, msg::AgentStatePubSubType>> state_;
   std::unique_ptr<dds::Reader<msg::SensorFrame, msg::SensorFramePubSubType>> sensors_;
@@ -125,6 +134,15 @@ class AgentNode {
   std::map<int, double> leader_stamp_;  ///< under mutex_
   std::optional<int> lost_leader_;
   std::set<int> dead_neighbors_;  ///< under mutex_: in-neighbours whose liveliness is lost
+  std::vector<std::unique_ptr<dds::AliveWatch>> watches_;  ///< in-neighbours' liveliness
+  std::unique_ptr<dds::AliveWatch> sim_alive_;
+  /// Under mutex_: teammates whose state DEADLINE passed with --realtime and
+  /// who have not been heard since; in-neighbours among them already dropped
+  /// from the stack's table.
+  std::set<int> silent_;
+  std::set<int> dropped_;
+  std::map<int, std::uint64_t> state_deadlines_missed_;  ///< under mutex_, while flying
+  std::uint64_t sensor_deadlines_missed_ = 0;             ///< under mutex_, while flying
   std::optional<std::chrono::steady_clock::time_point> sim_lost_at_;  ///< under mutex_
   std::atomic<bool> sim_lost_{false};
   double sim_silent_s_ = 0.0;

@@ -41,6 +41,10 @@ void FlightStack::on_neighbor(const NeighborState& s) {
   if (neighbors_) neighbors_->update(s);
 }
 
+void FlightStack::on_neighbor_lost(int id) {
+  if (neighbors_) neighbors_->drop(id);
+}
+
 void FlightStack::takeoff() {
   if (!modes_.command(Command::kTakeoff, last_t_s_.value_or(0.0))) ++status_.rejected_commands;
 }

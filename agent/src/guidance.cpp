@@ -86,8 +86,20 @@ bool NeighborTable::update(const NeighborState& s) {
   if (weights_.count(s.id) == 0) return false;
   auto it = states_.find(s.id);
   if (it != states_.end() && s.stamp_s < it->second.stamp_s) return false;
+  if (auto d = dropped_stamp_.find(s.id); d != dropped_stamp_.end()) {
+    if (s.stamp_s <= d->second) return false;
+    dropped_stamp_.erase(d);
+  }
   states_[s.id] = s;
   return true;
+}
+
+void NeighborTable::drop(int id) {
+  auto it = states_.find(id);
+  if (it == states_.end()) return;
+  // Only a newer state may bring it back (update() refuses older ones).
+  dropped_stamp_[id] = it->second.stamp_s;
+  states_.erase(it);
 }
 
 std::optional<NeighborTable::Local> NeighborTable::local_desired(double t_s) {

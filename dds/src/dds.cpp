@@ -2,6 +2,8 @@
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
 
+#include <cstdio>
+
 namespace continuum::dds {
 
 Participant::Participant(int domain_id, const std::string& name) : domain_id_(domain_id) {
@@ -29,6 +31,11 @@ Participant::~Participant() {
   // Writers and readers are owned (and deleted) by their RAII wrappers first.
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+eprosima::fastrtps::Duration_t duration(double s) {
+  const auto sec = static_cast<std::int32_t>(s);
+  return eprosima::fastrtps::Duration_t(sec, static_cast<std::uint32_t>((s - sec) * 1e9));
 }
 
 namespace {
@@ -73,18 +80,9 @@ void apply_preset(EndpointQos& q, Qos qos, int keep_all_samples) {
   }
 }
 
-eprosima::fastrtps::Duration_t duration(double s) {
-  const auto sec = static_cast<std::int32_t>(s);
-  return eprosima::fastrtps::Duration_t(sec, static_cast<std::uint32_t>((s - sec) * 1e9));
-}
-
 template <class EndpointQos>
 void apply_watch(EndpointQos& q, const Watch& w) {
   if (w.deadline_s > 0.0) q.deadline().period = duration(w.deadline_s);
-  if (w.lease_s > 0.0) {
-    q.liveliness().kind = fdds::AUTOMATIC_LIVELINESS_QOS;
-    q.liveliness().lease_duration = duration(w.lease_s);
-  }
 }
 
 }  // namespace
@@ -94,8 +92,6 @@ fdds::DataWriterQos writer_qos(const Participant& p, Qos qos, const Watch& watch
   p.publisher()->get_default_datawriter_qos(q);
   apply_preset(q, qos, 512);
   apply_watch(q, watch);
-  // Assert three times per lease, so one late announcement is not a loss.
-  if (watch.lease_s > 0.0) q.liveliness().announcement_period = duration(watch.lease_s / 3.0);
   q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(1, 0);
   q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
   // Fast heartbeats so a lost packet is repaired in about a tick, not in 3 s.
@@ -109,6 +105,22 @@ fdds::DataReaderQos reader_qos(const Participant& p, Qos qos, const Watch& watch
   apply_preset(q, qos, 4096);
   apply_watch(q, watch);
   return q;
+}
+
+void report_incompatible_qos(const std::string& topic, bool reader, std::uint32_t policy_id) {
+  const char* name = "a";
+  switch (policy_id) {
+    case fdds::DEADLINE_QOS_POLICY_ID: name = "its DEADLINE"; break;
+    case fdds::LIVELINESS_QOS_POLICY_ID: name = "its LIVELINESS"; break;
+    case fdds::RELIABILITY_QOS_POLICY_ID: name = "its RELIABILITY"; break;
+    case fdds::DURABILITY_QOS_POLICY_ID: name = "its DURABILITY"; break;
+    default: break;
+  }
+  std::fprintf(stderr,
+               "continuum: DDS %s on %s cannot match a %s: %s QoS policy (id %u) is incompatible; "
+               "do both processes load the same faults section?\n",
+               reader ? "reader" : "writer", topic.c_str(), reader ? "writer" : "reader", name,
+               policy_id);
 }
 
 }  // namespace continuum::dds

@@ -136,8 +136,8 @@ int main(int argc, char** argv) {
 
   bool interrupted = false, timed_out = false;
   try {
-    cm::MonitorNode node(domain, session->evaluator().ids(), !no_truth,
-                         cfg.faults.liveliness_lease_s);
+    cm::MonitorNode node(domain, session->evaluator().ids(), !no_truth, cfg.faults,
+                         cfg.control.mocap_rate_hz);
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     auto last_draw = start - live_period;
@@ -154,6 +154,7 @@ int main(int argc, char** argv) {
       for (const auto& t : in.truths) session->on_truth(t);
       for (const auto& s : in.states) session->on_state(s);
       for (int id : node.take_lost()) session->on_agent_lost(id);
+      for (const auto& [id, n] : node.take_deadline_misses()) session->on_state_deadline(id, n);
       session->process();
       const auto now = clock::now();
       if (session->bad_input()) break;

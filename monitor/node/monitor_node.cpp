@@ -8,20 +8,25 @@ namespace continuum::monitor {
 namespace cdds = continuum::dds;
 
 MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth,
-                         double lease_s)
+                         const FaultParams& faults, double state_rate_hz)
     : participant_(domain, "continuum-monitor") {
+  const double state_deadline_s = deadline_s(faults, state_rate_hz);
   // One reader per agent topic: per-vehicle topics are the design (topics.hpp).
   for (int id : ids) {
     const std::size_t index = states_.size();
-    cdds::Watch watch;
-    watch.lease_s = lease_s;
-    watch.on_liveliness = [this, index](bool alive) {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (alive)
-        lost_since_.erase(index);
-      else
-        lost_since_.emplace(index, std::chrono::steady_clock::now());
-    };
+    alive_.push_back(std::make_unique<cdds::AliveWatch>(
+        participant_, cdds::topics::alive(id), faults.liveliness_lease_s,
+        [this, index](bool alive) {
+          std::lock_guard<std::mutex> lock(mutex_);
+          if (alive)
+            lost_since_.erase(index);
+          else
+            lost_since_.emplace(index, std::chrono::steady_clock::now());
+        }));
+    cdds::Watch watch{state_deadline_s, [this, id] {
+                        std::lock_guard<std::mutex> lock(mutex_);
+                        ++deadline_misses_[id];
+                      }};
     states_.push_back(std::make_unique<StateReader>(
         participant_, cdds::topics::state(id), cdds::Qos::kLossless,
         [this, id, index](const msg::AgentState& m) {
@@ -42,6 +47,7 @@ MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe
           f.stale_neighbor_events = m.stale_neighbor_events();
           f.link_lost = m.link_lost();
           f.rejected_samples = m.rejected_samples();
+          f.deadlines_missed = m.deadlines_missed();
           {
             std::lock_guard<std::mutex> lock(mutex_);
             inbox_.states.push_back(f);
@@ -70,7 +76,8 @@ MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe
                                                inbox_.truths.push_back(std::move(f));
                                              }
                                              cv_.notify_one();
-                                           });
+                                           },
+                                           cdds::Watch{state_deadline_s, {}});
   }
   mission_ =
       std::make_unique<MissionReader>(participant_, cdds::topics::mission(), cdds::Qos::kLatched,
@@ -106,7 +113,7 @@ std::vector<int> MonitorNode::take_lost() {
       ++it;
       continue;
     }
-    if (states_[it->first]->matched() > 0 && reported_.insert(it->first).second)
+    if (alive_[it->first]->matched() > 0 && reported_.insert(it->first).second)
       out.push_back(ids_[it->first]);
     it = lost_since_.erase(it);
   }
@@ -122,6 +129,13 @@ std::vector<int> MonitorNode::take_lost() {
     if (now - at > kSilent && newest - last_stamp_[index] > kLag_s &&
         reported_.insert(index).second)
       out.push_back(ids_[index]);
+  return out;
+}
+
+std::map<int, std::uint64_t> MonitorNode::take_deadline_misses() {
+  std::lock_guard<std::mutex> lock(mutex_);
+  std::map<int, std::uint64_t> out;
+  std::swap(out, deadline_misses_);
   return out;
 }
 

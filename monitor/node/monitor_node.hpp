@@ -13,7 +13,9 @@
 #include <vector>
 
 #include "continuum.h"
+#include "continuum/dds/alive.hpp"
 #include "continuum/dds/dds.hpp"
+#include "continuum/fault_params.hpp"
 #include "continuum/monitor/session.hpp"
 #include "continuumPubSubTypes.h"
 
@@ -29,8 +31,10 @@ struct Inbox {
 class MonitorNode {
  public:
   /// subscribe_truth false: no ground-truth reader at all (--no-truth).
-  /// lease_s: the agents' liveliness lease (faults.liveliness_lease).
-  MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth, double lease_s);
+  /// faults: the agents' liveliness lease and the streams' deadlines;
+  /// state_rate_hz: the rate of states and ground truth (control.mocap_rate).
+  MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth,
+              const FaultParams& faults, double state_rate_hz);
   MonitorNode(const MonitorNode&) = delete;
   MonitorNode& operator=(const MonitorNode&) = delete;
 
@@ -41,7 +45,11 @@ class MonitorNode {
   /// matched a writer: from now on no sample of the team is missed.
   bool all_matched() const;
 
-  /// Agents whose process died: the state writer lost its liveliness at least
+  /// Per agent, the DEADLINEs its state stream missed since the last call
+  /// (wall clock: in lockstep the whole team pauses when one vehicle is slow).
+  std::map<int, std::uint64_t> take_deadline_misses();
+
+  /// Agents whose process died: its liveliness token was lost at least
   /// 100 ms ago while still matched (an orderly exit unmatches at once), or no
   /// state came from it for kSilent (wall) while a teammate's states went on
   /// for kLag_s of simulated time past its last one. Each id is returned once.
@@ -61,11 +69,13 @@ class MonitorNode {
   // Declared after the queue and before the readers: readers go first, the
   // participant last, and no callback outlives the queue.
   continuum::dds::Participant participant_;
+  std::vector<std::unique_ptr<continuum::dds::AliveWatch>> alive_;  ///< per reader index
   std::vector<std::unique_ptr<StateReader>> states_;
   std::vector<int> ids_;  ///< agent of each state reader
   std::map<std::size_t, std::chrono::steady_clock::time_point> last_state_;  ///< under mutex_
   std::map<std::size_t, double> last_stamp_;  ///< newest state stamp per reader, under mutex_
   std::set<std::size_t> reported_;
+  std::map<int, std::uint64_t> deadline_misses_;  ///< agent -> misses, under mutex_
   std::unique_ptr<TruthReader> truth_;
   std::unique_ptr<MissionReader> mission_;
 };

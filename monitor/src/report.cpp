@@ -60,6 +60,7 @@ std::string pad(std::string s, std::size_t w) {
 
 const char* kRed = "\x1b[31m";
 const char* kGreen = "\x1b[32m";
+const char* kYellow = "\x1b[33m";
 const char* kDim = "\x1b[2m";
 const char* kBold = "\x1b[1m";
 const char* kReset = "\x1b[0m";
@@ -330,6 +331,7 @@ std::string live_table(const Evaluator& ev, const Evaluation* latest,
       }
     }
     os << (a.seen ? std::to_string(a.last_tick) : "-") << (a.mission_complete ? " done" : "")
+       << (a.fallback ? paint(" fallback", kYellow) : "") << (a.silent ? paint(" silent", kRed) : "")
        << "\n";
   }
   std::string total = "so far:";

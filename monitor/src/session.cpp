@@ -63,6 +63,7 @@ void Session::on_state(const StateFrame& f) {
   af.stale_neighbor_events = f.stale_neighbor_events;
   af.link_lost = f.link_lost;
   af.rejected = f.rejected_samples;
+  af.deadlines_missed = f.deadlines_missed;
   if (f.mode == FlightMode::kFailsafe && !af.failsafe_at_s) af.failsafe_at_s = f.stamp_s;
   if (f.mode == FlightMode::kLand && !af.land_at_s) af.land_at_s = f.stamp_s;
   const auto it = live_.find(f.id);
@@ -72,6 +73,8 @@ void Session::on_state(const StateFrame& f) {
     a.mode = f.mode;
     a.last_tick = f.tick;
     a.mission_complete = f.mission_complete;
+    a.fallback = f.using_fallback;
+    a.silent = false;
   }
   const std::uint64_t mine = ev_.config().fingerprint;
   if (f.config_fingerprint != 0 && f.config_fingerprint != mine && !bad_input_)
@@ -87,6 +90,16 @@ void Session::on_agent_lost(int id) {
                ev_.is_leader(id) ? "leader" : "agent", id, clock_s_.value_or(0.0));
   lost_at_[id] = clock_s_.value_or(0.0);
   assembler_.mark_lost(id);
+}
+
+void Session::on_state_deadline(int id, std::uint64_t n) {
+  const auto it = live_.find(id);
+  // Before its first state and after its flight the stream rightly pauses.
+  if (it == live_.end() || !it->second.seen || it->second.mission_complete || flight_ended_ ||
+      assembler_.lost().count(id))
+    return;
+  it->second.silent = true;
+  faults_[id].state_deadlines_missed += n;
 }
 
 void Session::on_truth(const TruthFrame& f) {
@@ -206,6 +219,8 @@ nlohmann::json Session::summary_json(const Verdict& v) const {
                                         {"stale_neighbor_events", af.stale_neighbor_events},
                                         {"link_lost", af.link_lost},
                                         {"rejected_samples", af.rejected},
+                                        {"deadlines_missed", af.deadlines_missed},
+                                        {"state_deadlines_missed", af.state_deadlines_missed},
                                         {"failsafe_at_s", opt(af.failsafe_at_s)},
                                         {"land_at_s", opt(af.land_at_s)}};
     link_lost += af.link_lost;

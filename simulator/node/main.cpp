@@ -90,6 +90,9 @@ int main(int argc, char** argv) {
   j["lost_agents"] = nlohmann::json::object();
   for (const auto& [id, t] : s.lost_agents) j["lost_agents"][std::to_string(id)] = t;
   j["sensor_deadlines_missed"] = s.sensor_deadlines_missed;
+  j["command_deadlines_missed"] = nlohmann::json::object();
+  for (const auto& [id, n] : s.command_deadlines_missed)
+    j["command_deadlines_missed"][std::to_string(id)] = n;
   j["flight_done"] = s.flight_done;
   if (!s.roundtrip_us.empty()) {
     auto q = s.roundtrip_us;

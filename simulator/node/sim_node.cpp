@@ -23,8 +23,7 @@ std::vector<std::pair<int, Vec3>> initial_positions(const TeamConfig& cfg) {
 using Clock = std::chrono::steady_clock;
 
 // A vehicle whose agent has not answered for this many liveliness leases is
-// lost even if DDS did not say so: Fast DDS 2.9.1 was seen not to report a
-// killed agent's lost liveliness with five teammates on the domain. A live
+// lost even if its token is still alive: the process runs but hangs. A live
 // agent answers a tick in milliseconds (the simulator re-sends the frame every
 // 0.1 s), but a follower may legitimately wait up to its neighbour wait (2 s,
 // continuum-agent's default) for a teammate that died: the limit is twice that.
@@ -38,16 +37,18 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
       world_(cfg.sim, initial_positions(cfg)),
       participant_(opt.domain_id, "continuum-sim") {
   vehicles_.reserve(cfg.agents.size());
+  // Every periodic stream carries a DEADLINE sized to its rate, the same on
+  // both ends so that they match, in both modes (docs/topics.md).
+  const double control_deadline_s = deadline_s(cfg.faults, cfg.sim.control_rate_hz);
+  const double state_deadline_s = deadline_s(cfg.faults, cfg.control.mocap_rate_hz);
+  alive_ = std::make_unique<dds::AliveToken>(participant_, dds::topics::sim_alive(),
+                                             cfg.faults.liveliness_lease_s);
   for (std::size_t i = 0; i < cfg.agents.size(); ++i) {
     Vehicle v;
     v.id = cfg.agents[i].id;
-    // Liveliness lets the agents tell a dead simulator; the deadline (real time
-    // only: in lockstep simulated time is not wall time) counts late frames.
-    dds::Watch watch;
-    watch.lease_s = cfg.faults.liveliness_lease_s;
-    if (opt.realtime) watch.deadline_s = cfg.faults.deadline_periods / cfg.sim.control_rate_hz;
     v.sensors = std::make_unique<dds::Writer<msg::SensorFrame, msg::SensorFramePubSubType>>(
-        participant_, dds::topics::sensors(v.id), dds::Qos::kStream, watch);
+        participant_, dds::topics::sensors(v.id), dds::Qos::kStream,
+        dds::Watch{control_deadline_s, {}});
     vehicles_.push_back(std::move(v));
   }
   // Readers last: their callbacks index vehicles_, which must not move any more.
@@ -56,12 +57,14 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
         std::make_unique<dds::Reader<msg::MotorCommand, msg::MotorCommandPubSubType>>(
             participant_, dds::topics::command(vehicles_[i].id), dds::Qos::kStream,
             [this, i](const msg::MotorCommand& c) { on_command(i, c); },
-            dds::Watch{0.0, cfg.faults.liveliness_lease_s, {}, [this, i](bool alive) {
-                         if (!alive) on_lost(i);
-                       }});
+            dds::Watch{control_deadline_s, [this, i] { on_command_deadline(i); }});
+    vehicles_[i].alive = std::make_unique<dds::AliveWatch>(
+        participant_, dds::topics::alive(vehicles_[i].id), cfg.faults.liveliness_lease_s,
+        [this, i](bool alive) { on_liveliness(i, alive); });
   }
   truth_ = std::make_unique<dds::Writer<msg::GroundTruth, msg::GroundTruthPubSubType>>(
-      participant_, dds::topics::ground_truth(), dds::Qos::kLossless);
+      participant_, dds::topics::ground_truth(), dds::Qos::kLossless,
+      dds::Watch{state_deadline_s, {}});
   mission_ = std::make_unique<dds::Reader<msg::MissionCommand, msg::MissionCommandPubSubType>>(
       participant_, dds::topics::mission(), dds::Qos::kLatched, [this](const msg::MissionCommand&) {
         have_mission_.store(true);
@@ -72,7 +75,10 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
 SimNode::~SimNode() {
   // Readers call back into this object: delete them before anything else goes.
   mission_.reset();
-  for (auto& v : vehicles_) v.command.reset();
+  for (auto& v : vehicles_) {
+    v.command.reset();
+    v.alive.reset();
+  }
 }
 
 void SimNode::on_command(std::size_t index, const msg::MotorCommand& c) {
@@ -88,29 +94,54 @@ void SimNode::on_command(std::size_t index, const msg::MotorCommand& c) {
   cv_.notify_all();
 }
 
-void SimNode::on_lost(std::size_t index) {
+void SimNode::on_liveliness(std::size_t index, bool alive) {
   std::lock_guard<std::mutex> lock(mutex_);
   Vehicle& v = vehicles_[index];
-  // Before the first tick a lost writer is a process that has not started
-  // properly; wait_for_team reports that. Once flying, it is dead for good.
-  if (v.lost || v.done || !started_.load()) return;
-  v.lost = true;
+  // Before the first tick a lost token is a process that has not started
+  // properly; wait_for_team reports that. Once flying, check_silent decides.
+  if (alive || v.lost || v.done || !started_.load()) {
+    v.liveliness_lost = false;
+    return;
+  }
+  v.liveliness_lost = true;
   std::fprintf(stderr, "continuum-sim: agent %d: liveliness lost (%.3f s lease)\n", v.id,
                cfg_.faults.liveliness_lease_s);
   cv_.notify_all();
 }
 
+void SimNode::on_command_deadline(std::size_t index) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  Vehicle& v = vehicles_[index];
+  // While ticking only: before the first tick and once the flight is done the
+  // stream rightly pauses.
+  if (!started_.load() || v.lost || v.done || flight_over_.load()) return;
+  ++stats_.command_deadlines_missed[v.id];
+  // In real time the vehicle flies on its last command meanwhile (run());
+  // say so once. In lockstep the tick simply waits.
+  if (opt_.realtime && stats_.command_deadlines_missed[v.id] == 1)
+    std::fprintf(stderr,
+                 "continuum-sim: agent %d: no motor command within its %.4f s DEADLINE at t = "
+                 "%.3f s: holding its last command\n",
+                 v.id, deadline_s(cfg_.faults, cfg_.sim.control_rate_hz), world_time_s_.load());
+}
+
 void SimNode::check_silent() {
-  const auto limit = std::chrono::duration<double>(kSilentLeases * cfg_.faults.liveliness_lease_s);
+  const double lease_s = cfg_.faults.liveliness_lease_s;
   const auto now = Clock::now();
   for (auto& v : vehicles_) {
+    if (v.lost || v.done || v.answered_tick == current_tick_) continue;
     // In lockstep the clock starts with this tick's frames: while the
     // simulator itself waited for a dead teammate nobody could answer.
     const auto since = opt_.realtime ? v.last_answer : std::max(v.last_answer, tick_sent_);
-    if (!v.lost && !v.done && v.answered_tick != current_tick_ && now - since > limit) {
+    const double silent_s = std::chrono::duration<double>(now - since).count();
+    // Liveliness lost and a lease without an answer: the process is gone (a
+    // live one under load that lost its token for a moment still answers).
+    // Silence alone takes kSilentLeases: a process alive but hung.
+    const bool by_liveliness = v.liveliness_lost && silent_s >= lease_s;
+    if (by_liveliness || silent_s > kSilentLeases * lease_s) {
       v.lost = true;
-      std::fprintf(stderr, "continuum-sim: agent %d silent for %.3f s\n", v.id,
-                   std::chrono::duration<double>(now - since).count());
+      std::fprintf(stderr, "continuum-sim: agent %d %s, silent for %.3f s\n", v.id,
+                   by_liveliness ? "lost its liveliness" : "hung", silent_s);
     }
   }
 }
@@ -216,6 +247,7 @@ bool SimNode::run(const std::atomic<bool>& stop) {
       answers_ = 0;
       current_tick_ = k;
     }
+    world_time_s_.store(world_.time_s());
     if (is_state_tick(k, rate, state_rate)) publish_truth();
     const auto sent = Clock::now();
     publish_sensors();
@@ -233,8 +265,10 @@ bool SimNode::run(const std::atomic<bool>& stop) {
       // best-effort sample was lost (a re-send costs one duplicate answer).
       const auto give_up = Clock::now() + std::chrono::duration<double>(opt_.lockstep_timeout_s);
       while (answers_ < live_vehicles() && !stop.load()) {
-        if (cv_.wait_for(lock, std::chrono::milliseconds(100)) == std::cv_status::timeout) {
-          check_silent();
+        const bool timed_out =
+            cv_.wait_for(lock, std::chrono::milliseconds(100)) == std::cv_status::timeout;
+        check_silent();  // on every wake-up: a liveliness loss notifies
+        if (timed_out) {
           if (answers_ >= live_vehicles()) break;
           if (Clock::now() > give_up) break;
           lock.unlock();
@@ -262,19 +296,22 @@ bool SimNode::run(const std::atomic<bool>& stop) {
     cut_lost_vehicles();
     lock.unlock();
     if (all_done) {
+      flight_over_.store(true);
       stats_.flight_done = true;
       break;
     }
     world_.step();
     stats_.ticks++;
   }
+  flight_over_.store(true);
   stats_.wall_time_s = std::chrono::duration<double>(Clock::now() - wall0).count();
+  // Offered deadlines of the flight only: an idle stream after it misses them.
+  for (const auto& v : vehicles_) stats_.sensor_deadlines_missed += v.sensors->deadlines_missed();
   // The flight is over but the team may still be reading: stay until stopped.
   while (stats_.flight_done && !stop.load())
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   stats_.sim_time_s = world_.time_s();
   stats_.contacts = world_.contacts().size();
-  for (const auto& v : vehicles_) stats_.sensor_deadlines_missed += v.sensors->deadlines_missed();
   stats_.crashes.clear();
   for (const auto& v : vehicles_) {
     if (world_.truth(v.id).crashed) stats_.crashes.push_back(v.id);

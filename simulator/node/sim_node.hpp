@@ -14,6 +14,7 @@
 
 #include "continuum.h"
 #include "continuum/config.hpp"
+#include "continuum/dds/alive.hpp"
 #include "continuum/dds/dds.hpp"
 #include "continuum/sim/world.hpp"
 #include "continuumPubSubTypes.h"
@@ -43,7 +44,11 @@ struct SimStats {
   /// vehicle's motors were stopped at `lost_at_s` (simulated time) and the
   /// simulator went on without it.
   std::map<int, double> lost_agents;
-  std::uint64_t sensor_deadlines_missed = 0;  ///< --realtime: frames later than the DEADLINE
+  /// DEADLINEs missed during the flight (wall clock; in lockstep, moments the
+  /// exchange fell that far behind real time): offered by the sensor-frame
+  /// writers (all vehicles), requested by each vehicle's command reader.
+  std::uint64_t sensor_deadlines_missed = 0;
+  std::map<int, std::uint64_t> command_deadlines_missed;
   bool flight_done = false;                   ///< every agent landed after its plan
   /// Wall time from sending tick k's frames to the last command of tick k (us), lockstep only.
   std::vector<float> roundtrip_us;
@@ -64,9 +69,11 @@ class SimNode {
     int id;
     std::unique_ptr<dds::Writer<msg::SensorFrame, msg::SensorFramePubSubType>> sensors;
     std::unique_ptr<dds::Reader<msg::MotorCommand, msg::MotorCommandPubSubType>> command;
+    std::unique_ptr<dds::AliveWatch> alive;  ///< its agent's liveliness token
     MotorCommand last{};
     bool done = false;                                    ///< its agent said the flight is over
-    bool lost = false;                                    ///< liveliness of its command writer lost
+    bool liveliness_lost = false;                         ///< its agent's token lost (mutex_)
+    bool lost = false;                                    ///< its agent is gone (check_silent)
     bool motors_cut = false;                              ///< lost, and the world was told
     std::chrono::steady_clock::time_point last_answer{};  ///< wall time of its latest command
     std::uint64_t answered_tick = ~0ull;                  ///< tick of the latest command received
@@ -76,17 +83,20 @@ class SimNode {
   void publish_sensors();
   void publish_truth();
   void on_command(std::size_t index, const msg::MotorCommand& c);
-  void on_lost(std::size_t index);
+  void on_liveliness(std::size_t index, bool alive);
+  void on_command_deadline(std::size_t index);
   /// Stops the motors of newly lost vehicles (run thread: the world is not shared).
   void cut_lost_vehicles();           ///< under mutex_
   std::size_t live_vehicles() const;  ///< under mutex_
-  /// Marks vehicles silent for faults.liveliness_lease x kSilentLeases (wall) lost.
+  /// Marks lost the vehicles whose agent lost its liveliness and has not
+  /// answered for a lease, or has not answered for kSilentLeases leases (wall).
   void check_silent();  ///< under mutex_
 
   TeamConfig cfg_;
   SimNodeOptions opt_;
   World world_;
   dds::Participant participant_;
+  std::unique_ptr<dds::AliveToken> alive_;
   std::vector<Vehicle> vehicles_;
   std::unique_ptr<dds::Writer<msg::GroundTruth, msg::GroundTruthPubSubType>> truth_;
   std::unique_ptr<dds::Reader<msg::MissionCommand, msg::MissionCommandPubSubType>> mission_;
@@ -97,6 +107,8 @@ class SimNode {
   std::uint64_t current_tick_ = 0;
   std::atomic<bool> have_mission_{false};
   std::atomic<bool> started_{false};  ///< ticking: a lost command writer is a dead agent
+  std::atomic<double> world_time_s_{0.0};  ///< for messages from DDS threads
+  std::atomic<bool> flight_over_{false};   ///< every vehicle done: streams pause
   std::chrono::steady_clock::time_point tick_sent_{};  ///< this tick's frames went out (mutex_)
   SimStats stats_;
   msg::SensorFrame frame_;  // reused: GroundTruth/SensorFrame are large-ish

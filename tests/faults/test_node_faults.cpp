@@ -22,9 +22,11 @@ using MissionWriter = cdds::Writer<msg::MissionCommand, msg::MissionCommandPubSu
 using StateWriter = cdds::Writer<msg::AgentState, msg::AgentStatePubSubType>;
 using FrameWriter = cdds::Writer<msg::SensorFrame, msg::SensorFramePubSubType>;
 
-// What the agents' and the simulator's writers offer (faults.liveliness_lease's
-// default): a reader with a lease matches no writer without one.
-const cdds::Watch kLive{0.0, continuum::FaultParams{}.liveliness_lease_s, {}, {}};
+// The DEADLINEs the agents' and the simulator's writers offer (the default
+// faults.deadline_periods of the default rates): a reader requesting one
+// matches no writer that offers none.
+const cdds::Watch kStateStream{continuum::deadline_s(continuum::FaultParams{}, 60.0), {}};
+const cdds::Watch kFrameStream{continuum::deadline_s(continuum::FaultParams{}, 400.0), {}};
 
 msg::MissionCommand mission(std::uint64_t fingerprint) {
   msg::MissionCommand m;
@@ -95,7 +97,7 @@ TEST(ConfigFingerprint, AFollowerRefusesATeammateWithAnotherConfig) {
   const std::string b =
       fx.config("b.yaml", {"team.follower_mode=local", "control.land_speed=0.31"});
   const auto fa = continuum::load_team_config(a).fingerprint;
-  StateWriter s1(fx.participant(), cdds::topics::state(1), cdds::Qos::kLossless, kLive);
+  StateWriter s1(fx.participant(), cdds::topics::state(1), cdds::Qos::kLossless, kStateStream);
   const std::string d = std::to_string(fx.domain());
   ft::Proc agent({fx.bin("continuum-agent"), "--id", "4", "--config", b, "--domain", d},
                  fx.path("agent.err"));
@@ -121,8 +123,8 @@ TEST(SampleValidation, AgentRejectsAndCountsEveryClass) {
   const auto fp = continuum::load_team_config(cfg).fingerprint;
   MissionWriter mw(fx.participant(), cdds::topics::mission(), cdds::Qos::kLatched);
   mw.write(mission(fp));
-  StateWriter s1(fx.participant(), cdds::topics::state(1), cdds::Qos::kLossless, kLive);
-  FrameWriter fw(fx.participant(), cdds::topics::sensors(4), cdds::Qos::kStream, kLive);
+  StateWriter s1(fx.participant(), cdds::topics::state(1), cdds::Qos::kLossless, kStateStream);
+  FrameWriter fw(fx.participant(), cdds::topics::sensors(4), cdds::Qos::kStream, kFrameStream);
   const std::string stats = fx.path("agent4.json");
   // Real time: the agent does not wait for in-neighbours the test never sends.
   ft::Proc agent({fx.bin("continuum-agent"), "--id", "4", "--config", cfg, "--domain",
@@ -131,7 +133,7 @@ TEST(SampleValidation, AgentRejectsAndCountsEveryClass) {
   std::atomic<std::uint32_t> reported{0};
   cdds::Reader<msg::AgentState, msg::AgentStatePubSubType> s4(
       fx.participant(), cdds::topics::state(4), cdds::Qos::kLossless,
-      [&](const msg::AgentState& s) { reported.store(s.rejected_samples()); });
+      [&](const msg::AgentState& s) { reported.store(s.rejected_samples()); }, kStateStream);
   ASSERT_TRUE(ft::wait_matched(s1)) << agent.err();
   ASSERT_TRUE(ft::wait_matched(fw)) << agent.err();
   // Our writers see the agent's readers before those see our writers; a

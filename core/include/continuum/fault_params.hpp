@@ -41,17 +41,22 @@ struct LinkParams {
 struct FaultParams {
   SampleLimits samples;
   LinkParams neighbor_link;
-  /// key liveliness_lease (s, wall clock): AUTOMATIC liveliness lease of every
-  /// agent's and the simulator's writers. A process killed with SIGKILL is
-  /// declared lost this long after its last assertion (three per lease). Half a
-  /// second rather than a few 60 Hz periods: the shared 2-core test machine
-  /// stalls processes for 100+ ms under load, and a false loss stops a vehicle.
+  /// key liveliness_lease (s, wall clock): lease of every process's liveliness
+  /// token (continuum/agent/<id>/alive, continuum/sim/alive: MANUAL_BY_TOPIC,
+  /// asserted every lease/3). A process killed with SIGKILL is declared lost
+  /// this long after its last assertion. Half a second rather than a few 60 Hz
+  /// periods: the shared 2-core test machine stalls processes for 100+ ms
+  /// under load, and a false loss stops a vehicle.
   double liveliness_lease_s = 0.5;
-  /// key deadline_periods: DEADLINE of a periodic stream in periods of its
-  /// rate, set only with --realtime (in lockstep simulated time is not wall
-  /// time: a wall-clock deadline would fire or not with the machine's load and
-  /// make runs unrepeatable; liveliness covers dead processes there).
-  double deadline_periods = 4.0;
+  /// key deadline_periods: DEADLINE (wall clock) of every periodic stream, in
+  /// periods of its rate: sensor frames and motor commands at
+  /// simulation.control_rate (15 -> 37.5 ms at 400 Hz), states and ground
+  /// truth at control.mocap_rate (15 -> 250 ms at 60 Hz). Offered by the
+  /// writers and requested by the readers in both modes, so endpoints match
+  /// whatever the mode; what a missed deadline triggers depends on it
+  /// (docs/reliability.md): with --realtime it acts, in lockstep (where wall
+  /// time is not simulated time) it is counted and never changes the flight.
+  double deadline_periods = 15.0;
   /// key mocap_loss_land (s, simulated): an airborne vehicle without a mocap
   /// fix for longer than this enters failsafe (attitude held level, descent,
   /// landing in place). Shorter gaps are bridged by the estimator and counted.
@@ -61,5 +66,10 @@ struct FaultParams {
 /// Reads the `faults` section. Absent keys keep their defaults; unknown keys
 /// and bad values throw yaml::ConfigError.
 FaultParams parse_fault_params(const yaml::Node& section);
+
+/// The DEADLINE (s, wall clock) of a stream published at `rate_hz`.
+inline double deadline_s(const FaultParams& f, double rate_hz) {
+  return f.deadline_periods / rate_hz;
+}
 
 }  // namespace continuum

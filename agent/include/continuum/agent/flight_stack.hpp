@@ -45,6 +45,10 @@ class FlightStack {
   void on_mocap(const MocapSample& s);  ///< as delivered (stamp = measurement time)
   void on_attitude(const AttitudeEstimate& a);
   void on_neighbor(const NeighborState& s);  ///< ignores non-in-neighbours
+  /// The link says in-neighbour `id` is silent (its DDS DEADLINE passed, in
+  /// real time): its state is not used again until a newer one arrives, so
+  /// the follower flies its global desired position from the next update.
+  void on_neighbor_lost(int id);
 
   /// Commands take effect at the next update(). A take-off commanded before
   /// the first mocap fix waits for it, motors off.

@@ -68,6 +68,9 @@ class NeighborTable {
   /// Keeps the newest state per in-neighbour; returns false (ignored) for an
   /// agent that is not an in-neighbour or a state older than the one held.
   bool update(const NeighborState& s);
+  /// Forgets `id`'s state: it is stale until one newer than the forgotten
+  /// one arrives (a link that declared it silent, not the clock).
+  void drop(int id);
 
   struct Local {
     Vec2 position_m;
@@ -87,6 +90,7 @@ class NeighborTable {
   std::map<int, double> weights_;
   double timeout_s_;
   std::map<int, NeighborState> states_;
+  std::map<int, double> dropped_stamp_;  ///< stamp of the state drop() forgot
   std::map<int, bool> stale_;
   std::uint32_t stale_events_ = 0;
   bool any_stale_ = false;

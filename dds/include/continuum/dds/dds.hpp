@@ -85,27 +85,34 @@ class Participant {
   std::map<std::string, fdds::Topic*> topics_;
 };
 
-/// Fault detection by DDS itself (docs/reliability.md): a DEADLINE on a
-/// periodic stream and an AUTOMATIC LIVELINESS lease on its writer. Both are
-/// wall-clock. Writer and reader of a topic must use the same Watch: a reader
-/// asking for a deadline or lease that the writer does not offer never matches.
+/// A DEADLINE on a periodic stream (docs/reliability.md), wall clock. Writer
+/// and reader of a topic must use the same deadline: a reader asking for a
+/// shorter one than its writer offers never matches (Fast DDS then calls the
+/// incompatible-QoS listeners below, which say so on stderr). Liveliness is
+/// not here: every process has one token for it (alive.hpp).
 struct Watch {
   double deadline_s = 0.0;  ///< 0: none (Fast DDS's infinite default)
-  double lease_s = 0.0;     ///< 0: none; else AUTOMATIC liveliness with this lease
-  /// Reader side, in Fast DDS's listener thread.
+  /// Reader side, in Fast DDS's event thread, once per deadline period that
+  /// passes without a sample (so repeatedly while the writer is silent).
   std::function<void()> on_deadline_missed;
-  /// Reader side: alive_count went to 0 (false) or back above it (true).
-  std::function<void(bool alive)> on_liveliness;
 };
+
+/// Seconds as a Fast DDS duration.
+eprosima::fastrtps::Duration_t duration(double s);
 
 fdds::DataWriterQos writer_qos(const Participant&, Qos, const Watch& = {});
 fdds::DataReaderQos reader_qos(const Participant&, Qos, const Watch& = {});
+
+/// One stderr line for an endpoint that cannot match a peer (a QoS policy they
+/// disagree on, e.g. two processes loaded different faults sections).
+void report_incompatible_qos(const std::string& topic, bool reader, std::uint32_t policy_id);
 
 /// Counts matched readers and missed offered deadlines. Fast DDS 2.9.1 crashes
 /// when a writer with a deadline has no listener of its own: every Writer gets
 /// one of these.
 class MatchCounter : public fdds::DataWriterListener {
  public:
+  explicit MatchCounter(std::string topic = {}) : topic_(std::move(topic)) {}
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
     matched_.store(s.current_count);
   }
@@ -113,19 +120,27 @@ class MatchCounter : public fdds::DataWriterListener {
                                   const fdds::OfferedDeadlineMissedStatus&) override {
     deadlines_missed_.fetch_add(1);
   }
+  void on_offered_incompatible_qos(fdds::DataWriter*,
+                                   const fdds::OfferedIncompatibleQosStatus& s) override {
+    if (!incompatible_reported_.exchange(true))
+      report_incompatible_qos(topic_, false, s.last_policy_id);
+  }
   int matched() const { return matched_.load(); }
   std::uint64_t deadlines_missed() const { return deadlines_missed_.load(); }
 
  private:
+  std::string topic_;
   std::atomic<int> matched_{0};
   std::atomic<std::uint64_t> deadlines_missed_{0};
+  std::atomic<bool> incompatible_reported_{false};
 };
 
 /// Typed writer owning its DataWriter.
 template <class T, class PubSubType>
 class Writer {
  public:
-  Writer(Participant& p, const std::string& topic_name, Qos qos, const Watch& watch = {}) : p_(p) {
+  Writer(Participant& p, const std::string& topic_name, Qos qos, const Watch& watch = {})
+      : p_(p), listener_(topic_name) {
     fdds::Topic* t = p.topic<PubSubType>(topic_name);
     writer_ = p.publisher()->create_datawriter(t, writer_qos(p, qos, watch), &listener_);
     if (!writer_) throw DdsError("cannot create writer on " + topic_name);
@@ -158,7 +173,7 @@ class Reader : private fdds::DataReaderListener {
 
   Reader(Participant& p, const std::string& topic_name, Qos qos, Callback on_sample,
          Watch watch = {})
-      : p_(p), on_sample_(std::move(on_sample)), watch_(std::move(watch)) {
+      : p_(p), topic_(topic_name), on_sample_(std::move(on_sample)), watch_(std::move(watch)) {
     fdds::Topic* t = p.topic<PubSubType>(topic_name);
     reader_ = p.subscriber()->create_datareader(t, reader_qos(p, qos, watch_), this);
     if (!reader_) throw DdsError("cannot create reader on " + topic_name);
@@ -180,10 +195,10 @@ class Reader : private fdds::DataReaderListener {
     deadlines_missed_.fetch_add(1);
     if (watch_.on_deadline_missed) watch_.on_deadline_missed();
   }
-  void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override {
-    if (!watch_.on_liveliness) return;
-    if (s.alive_count == 0 && s.not_alive_count_change > 0) watch_.on_liveliness(false);
-    if (s.alive_count > 0 && s.alive_count_change > 0) watch_.on_liveliness(true);
+  void on_requested_incompatible_qos(fdds::DataReader*,
+                                     const fdds::RequestedIncompatibleQosStatus& s) override {
+    if (!incompatible_reported_.exchange(true))
+      report_incompatible_qos(topic_, true, s.last_policy_id);
   }
   void on_data_available(fdds::DataReader* r) override {
     fdds::SampleInfo info;
@@ -198,11 +213,13 @@ class Reader : private fdds::DataReaderListener {
 
   using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
   Participant& p_;
+  std::string topic_;
   Callback on_sample_;
   Watch watch_;
   T sample_;
   std::atomic<int> matched_{0};
   std::atomic<std::uint64_t> deadlines_missed_{0};
+  std::atomic<bool> incompatible_reported_{false};
   fdds::DataReader* reader_ = nullptr;
 };
 

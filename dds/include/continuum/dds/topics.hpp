@@ -14,6 +14,9 @@ inline std::string command(int id) {
   return "continuum/agent/" + std::to_string(id) + "/motor_command";
 }
 inline std::string state(int id) { return "continuum/agent/" + std::to_string(id) + "/state"; }
+/// Liveliness tokens (continuum/dds/alive.hpp): one per process.
+inline std::string alive(int id) { return "continuum/agent/" + std::to_string(id) + "/alive"; }
+inline std::string sim_alive() { return "continuum/sim/alive"; }
 inline std::string ground_truth() { return "continuum/sim/ground_truth"; }
 inline std::string mission() { return "continuum/mission"; }
 

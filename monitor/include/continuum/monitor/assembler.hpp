@@ -35,6 +35,7 @@ struct StateFrame {
   std::uint32_t stale_neighbor_events = 0;
   std::uint32_t link_lost = 0;
   std::uint32_t rejected_samples = 0;
+  std::uint32_t deadlines_missed = 0;  ///< DDS DEADLINEs the agent missed while flying
 };
 
 /// The simulator's ground truth of one tick (GroundTruth without DDS).

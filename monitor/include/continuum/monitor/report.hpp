@@ -64,6 +64,8 @@ struct LiveAgent {
   std::uint64_t last_tick = 0;
   bool mission_complete = false;
   bool seen = false;
+  bool fallback = false;  ///< its newest state says it flies its global position
+  bool silent = false;    ///< its state DEADLINE passed since its newest state
 };
 
 /// The live status table: a header line, one line per agent with every

@@ -56,6 +56,10 @@ class Session {
   /// flight goes on being judged without its states, the flight ends when the
   /// others are done, and the verdict cannot be "held".
   void on_agent_lost(int id);
+  /// Agent `id`'s state stream missed `n` DDS DEADLINEs: counted while it
+  /// flies (summary faults.agents.<id>.state_deadlines_missed) and shown as
+  /// "silent" in the live table until its next state.
+  void on_state_deadline(int id, std::uint64_t n);
   void on_mission(const MissionFrame& f);
   /// Evaluates, judges and logs every sample completed so far. Until the
   /// mission start is known, samples wait in a backlog (so a MissionCommand
@@ -110,6 +114,8 @@ class Session {
     std::optional<double> first_fallback_s;  ///< stamp of the first
     std::optional<double> last_fallback_s;   ///< stamp of the last
     std::uint32_t mocap_gaps = 0, stale_neighbor_events = 0, link_lost = 0, rejected = 0;
+    std::uint32_t deadlines_missed = 0;         ///< as the agent reports them
+    std::uint64_t state_deadlines_missed = 0;  ///< its state stream's, seen by this monitor
     std::optional<double> failsafe_at_s;
     std::optional<double> land_at_s;  ///< stamp of its first state in kLand
   };
