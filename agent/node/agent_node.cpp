@@ -304,7 +304,9 @@ void AgentNode::feed_neighbors(std::uint64_t up_to_tick, double now_s,
       } else {
         if (release.front() > now_s) break;
         stack_.on_neighbor(n);
-        dropped_.erase(j);
+        if (dropped_.erase(j) > 0)
+          std::fprintf(stderr, "continuum-agent %d: in-neighbour %d heard again at t = %.3f s\n",
+                       id_, j, now_s);
       }
       q.pop_front();
       release.pop_front();
@@ -355,7 +357,14 @@ void AgentNode::step(const msg::SensorFrame& f) {
     // Real time: an in-neighbour whose state DEADLINE passed is not used
     // until it is heard again (the follower flies its global position).
     for (int j : silent_)
-      if (pending_.count(j) && dropped_.insert(j).second) stack_.on_neighbor_lost(j);
+      if (pending_.count(j) && dropped_.insert(j).second) {
+        stack_.on_neighbor_lost(j);
+        std::fprintf(stderr,
+                     "continuum-agent %d: in-neighbour %d silent (no state within its %.3f s "
+                     "DEADLINE) at t = %.3f s: flying the global desired position until it is "
+                     "heard again\n",
+                     id_, j, deadline_s(cfg_.faults, cfg_.control.mocap_rate_hz), t);
+      }
     if (f.tick() > 0) {
       const double rate = cfg_.sim.control_rate_hz;
       const double state_rate = cfg_.control.mocap_rate_hz;

@@ -17,6 +17,13 @@ foreach(t continuum-agent continuum-monitor)
     add_dependencies(test_node_faults ${t})
   endif()
 endforeach()
+# DDS's own fault detection: deadlines and liveliness tokens (real agent
+# processes for the kill), timing-sensitive, so serial.
+continuum_test(test_dds_watch SOURCES test_dds_watch.cpp
+  LIBS continuum_dds continuum_launchlib LABELS e2e SERIAL)
+if(TARGET continuum-agent)
+  add_dependencies(test_dds_watch continuum-agent)
+endif()
 # The whole team with faults injected (kill -9, lossy links).
 continuum_test(test_team_faults SOURCES test_team_faults.cpp ../e2e/run.cpp
   LIBS nlohmann_json::nlohmann_json LABELS e2e SERIAL)

@@ -63,9 +63,12 @@ TEST(TeamFaults, AgentKilledItsVehicleFallsANeighbourFallsBackOthersLand) {
   const int status = l.finish(300.0);
   const double reaction = seconds(*lost - killed_at);
   std::printf("agent 5 SIGKILL -> simulator stops its motors after %.3f s (wall)\n", reaction);
-  // Liveliness (0.5 s lease) when Fast DDS reports it, else 8 leases of
-  // silence, checked at the 0.5 s re-send cadence.
-  EXPECT_LT(reaction, 5.0);
+  // Its liveliness token's lease (0.5 s), checked on every wake-up of the
+  // simulator's tick wait (at least every 0.1 s); 8 leases of silence would
+  // be 4 s.
+  EXPECT_LT(reaction, 1.5);
+  EXPECT_NE(l.err().find("continuum-sim: agent 5 lost its liveliness"), std::string::npos)
+      << l.err();
   EXPECT_EQ(status, 4) << l.err();
   EXPECT_NE(l.err().find("agent 5 killed by SIGKILL during the flight"), std::string::npos)
       << l.err();
@@ -161,7 +164,9 @@ TEST(TeamFaults, SimulatorKilledAgentsFailsafeAndExitLauncherNonZero) {
   }
   std::printf("simulator SIGKILL -> every agent in failsafe and exiting after %.3f s (wall)\n",
               slowest);
-  EXPECT_LT(slowest, 3.0);  // 4 leases of silence at most, checked every 50 ms
+  // Its token's lease (0.5 s) and as long without a frame, checked every
+  // 50 ms; silence alone would take 4 leases (2 s).
+  EXPECT_LT(slowest, 1.5);
   EXPECT_EQ(l.finish(60.0), 4) << l.err();
   EXPECT_NE(l.err().find("sim killed by SIGKILL"), std::string::npos) << l.err();
   const json j = parse(l.out(), l.err());
@@ -240,6 +245,110 @@ TEST(TeamFaults, TwentyPercentBurstyLossLocalFlightHolds) {
   // claim here is collision avoidance and containment, so a verdict of 1 is fine.
   EXPECT_TRUE(r.status == 0 || r.status == 1) << r.err;
   EXPECT_TRUE(j["monitor"]["constraints"]["local_deviation"]["held"].get<bool>()) << r.err;
+}
+
+// A stall short of the liveliness lease (SIGSTOP, then SIGCONT): nothing may
+// call agent 5 dead, but its streams miss their DEADLINEs. The lease is 1.5 s
+// here so that the 0.6 s stall cannot reach it.
+constexpr auto kStall = 600ms;
+const std::vector<std::string> kStallSets = {"--set", "team.follower_mode=local", "--set",
+                                             "faults.liveliness_lease=1.5"};
+
+json flight_figures(const json& j) {
+  json f = j.at("agents");
+  f["constraints"] = j.at("monitor").at("constraints");
+  f["sim_time_s"] = j.at("sim_time_s");
+  return f;
+}
+
+// Real time, local mode: follower 4 reads in-neighbour 5's states with a
+// 0.25 s DEADLINE (15 periods at 60 Hz). When 5 stalls, 4 stops using it at
+// the missed deadline, flies its global desired position, and goes back to
+// local mode when 5 is heard again; the monitor shows the fallback. The
+// neighbour timeout (simulated time) is 1 s here: longer than the stall, so
+// only the DDS deadline can have made 4 fall back.
+TEST(TeamFaults, RealTimeStalledInNeighbourIsDroppedAtItsDeadlineAndTakenBack) {
+  std::vector<std::string> extra = kStallSets;
+  for (const char* s : {"--realtime", "--set", "plan.segment_duration=2", "--set",
+                        "control.neighbor_timeout=1.0"})
+    extra.emplace_back(s);
+  ft::LiveRun l(launch(extra));
+  ASSERT_TRUE(l.wait_line("mission start at", 60.0)) << l.err();
+  // Real time from here: the mission starts at 7.125 s (simulated), the plan
+  // lasts 12 s; stall 5 a few seconds into it.
+  std::this_thread::sleep_for(10s);
+  const auto pid = l.child({"--id", "5"});
+  ASSERT_TRUE(pid) << l.err();
+  const auto stopped = ft::WallClock::now();
+  ASSERT_EQ(::kill(*pid, SIGSTOP), 0);
+  const auto dropped = l.wait_line("continuum-agent 4: in-neighbour 5 silent", 2.0);
+  std::this_thread::sleep_until(stopped + kStall);
+  ASSERT_EQ(::kill(*pid, SIGCONT), 0);
+  const auto back = l.wait_line("continuum-agent 4: in-neighbour 5 heard again", 5.0);
+  const int status = l.finish(120.0);
+  ASSERT_TRUE(dropped) << l.err();
+  ASSERT_TRUE(back) << l.err();
+  const double drop_s = seconds(*dropped - stopped), back_s = seconds(*back - stopped);
+  std::printf(
+      "agent 5 stalled %.1f s (real time): follower 4 dropped it %.3f s after the stall began "
+      "(state DEADLINE 0.25 s), took it back %.3f s after\n",
+      std::chrono::duration<double>(kStall).count(), drop_s, back_s);
+  // Its last state was up to a state period (1/60 s) before the stall.
+  EXPECT_GE(drop_s, 0.25 - 1.0 / 60.0 - 0.01);
+  EXPECT_LT(drop_s, 0.5);
+  EXPECT_LT(back_s, 1.2);
+  EXPECT_TRUE(status == 0 || status == 1) << status << "\n" << l.err();  // a verdict, no fault
+  const json j = parse(l.out(), l.err());
+  const json& f4 = j["monitor"]["faults"]["agents"]["4"];
+  ASSERT_GT(f4["fallback_states"].get<std::uint64_t>(), 0u) << j["monitor"]["faults"].dump(2);
+  const double fallback_s =
+      f4["last_fallback_s"].get<double>() - f4["first_fallback_s"].get<double>();
+  std::printf("monitor: follower 4 in fallback for %llu states over %.3f s (sim); 4 counted %d "
+              "missed deadlines, the monitor %d of 5's states, the sim %d of 5's commands\n",
+              static_cast<unsigned long long>(f4["fallback_states"].get<std::uint64_t>()),
+              fallback_s, f4["deadlines_missed"].get<int>(),
+              j["monitor"]["faults"]["agents"]["5"]["state_deadlines_missed"].get<int>(),
+              j["sim"]["command_deadlines_missed"].value("5", 0));
+  EXPECT_LT(fallback_s, 0.8);  // the stall less the deadline, plus delivery
+  EXPECT_GE(f4["deadlines_missed"].get<int>(), 1);
+  EXPECT_GE(j["monitor"]["faults"]["agents"]["5"]["state_deadlines_missed"].get<int>(), 1);
+  EXPECT_GE(j["sim"]["command_deadlines_missed"].value("5", 0), 1) << j["sim"].dump(2);
+  EXPECT_NE(l.err().find("continuum-sim: agent 5: no motor command within its"),
+            std::string::npos);
+  EXPECT_TRUE(j["sim"]["lost_agents"].empty()) << j["sim"].dump(2);
+  for (int id = 1; id <= 5; ++id)
+    EXPECT_EQ(j["processes"]["agent " + std::to_string(id)], "exited with status 0") << id;
+}
+
+// Lockstep, the same stall: the team waits for agent 5 (wall time is not
+// simulated time), the deadlines missed meanwhile are counted, and the flight
+// is identical to an undisturbed one.
+TEST(TeamFaults, LockstepStallIsCountedAndChangesNothing) {
+  const auto r = run(launch(kStallSets), 300);
+  const json a = parse(r.out, r.err);
+  ft::LiveRun l(launch(kStallSets));
+  wait_airborne(l);
+  const auto pid = l.child({"--id", "5"});
+  ASSERT_TRUE(pid) << l.err();
+  ASSERT_EQ(::kill(*pid, SIGSTOP), 0);
+  std::this_thread::sleep_for(kStall);
+  ASSERT_EQ(::kill(*pid, SIGCONT), 0);
+  const int status = l.finish(300.0);
+  EXPECT_EQ(status, r.status) << l.err();
+  const json b = parse(l.out(), l.err());
+  ASSERT_TRUE(a.contains("agents") && b.contains("agents")) << r.err << "\n" << l.err();
+  EXPECT_EQ(flight_figures(a).dump(), flight_figures(b).dump());
+  const json& fb = b["monitor"]["faults"]["agents"];
+  std::printf("lockstep stall %.1f s: the sim counted %d of agent 5's command deadlines, agent 4 "
+              "%d, the monitor %d of 5's states; the flight is the undisturbed one\n",
+              std::chrono::duration<double>(kStall).count(),
+              b["sim"]["command_deadlines_missed"].value("5", 0),
+              fb["4"]["deadlines_missed"].get<int>(), fb["5"]["state_deadlines_missed"].get<int>());
+  EXPECT_GE(b["sim"]["command_deadlines_missed"].value("5", 0), 1) << b["sim"].dump(2);
+  EXPECT_GE(fb["4"]["deadlines_missed"].get<int>(), 1);
+  EXPECT_GE(fb["5"]["state_deadlines_missed"].get<int>(), 1);
+  EXPECT_EQ(fb["4"]["fallback_states"], a["monitor"]["faults"]["agents"]["4"]["fallback_states"]);
+  EXPECT_TRUE(b["sim"]["lost_agents"].empty()) << b["sim"].dump(2);
 }
 
 }  // namespace

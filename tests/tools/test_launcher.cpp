@@ -206,6 +206,7 @@ TEST_F(LauncherTest, RunsTheTeamAndReportsJson) {
   EXPECT_THAT(lines(f("agent-2.args")), ::testing::Contains("2"));
   EXPECT_THAT(lines(f("sim.args")), ::testing::Contains("--stats-file"));
   EXPECT_THAT(lines(f("sim.args")), Not(::testing::Contains("--realtime")));
+  EXPECT_THAT(lines(f("agent-1.args")), Not(::testing::Contains("--realtime")));
   const auto mon = lines(f("monitor.args"));
   EXPECT_THAT(mon, ::testing::Contains("--json-file"));
   EXPECT_THAT(mon, ::testing::Contains("--no-live"));
@@ -227,6 +228,9 @@ TEST_F(LauncherTest, WithoutJsonChildOutputIsPrefixedOnStdout) {
   EXPECT_THAT(l.out, HasSubstr("[monitor] monitor summary\n"));
   EXPECT_THAT(l.err, HasSubstr("continuum-launch: done (flight_ended, exit 0)"));
   EXPECT_THAT(lines(f("sim.args")), ::testing::Contains("--realtime"));
+  // Real-time agents wait for no in-neighbour.
+  for (const char* a : {"agent-1.args", "agent-2.args", "agent-3.args"})
+    EXPECT_THAT(lines(f(a)), ::testing::Contains("--realtime")) << a;
   // stdout is not a terminal here, so the monitor is not live.
   EXPECT_THAT(lines(f("monitor.args")), ::testing::Contains("--no-live"));
 }

@@ -278,10 +278,16 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
   if (opt.realtime) sim.argv.push_back("--realtime");
   out.push_back(std::move(sim));
 
-  for (const auto& a : cfg.agents)
-    out.push_back({"agent " + std::to_string(a.id),
-                   common({(bin / "continuum-agent").string(), "--id", std::to_string(a.id)}),
-                   env});
+  for (const auto& a : cfg.agents) {
+    SpawnOptions agent{"agent " + std::to_string(a.id),
+                       common({(bin / "continuum-agent").string(), "--id", std::to_string(a.id)}),
+                       env};
+    // In real time no agent may wait for its in-neighbours (a stalled one
+    // would stall it too): each flies on what it has and the link's DEADLINE
+    // says when that is too old.
+    if (opt.realtime) agent.argv.push_back("--realtime");
+    out.push_back(std::move(agent));
+  }
 
   SpawnOptions mon{"monitor", common({(bin / "continuum-monitor").string()}), env};
   mon.argv.insert(mon.argv.end(), {"--json-file", files.monitor_json});
