@@ -119,6 +119,27 @@ TEST(NeighborTable, IgnoresNonNeighboursAndOlderStates) {
   EXPECT_EQ(table.states().count(2), 0u);
 }
 
+// What a follower does when the link says an in-neighbour is silent (its DDS
+// DEADLINE passed, real time): the neighbour is stale at once, whatever the
+// clock says, and only a newer state brings it back.
+TEST(NeighborTable, ADroppedNeighbourIsStaleUntilANewerStateArrives) {
+  const TeamConfig cfg = five_agent({"team.follower_mode=local"});
+  const MissionGuidance g(4, cfg);  // in-neighbours 1, 3, 5
+  NeighborTable table(g.weights(), 0.25);
+  for (int j : {1, 3, 5}) ASSERT_TRUE(table.update(state(j, 1.0, Vec3(j, 0, 0))));
+  ASSERT_TRUE(table.local_desired(1.05).has_value());
+  table.drop(5);
+  EXPECT_FALSE(table.local_desired(1.05).has_value());  // fresh by the clock, dropped by the link
+  EXPECT_EQ(table.stale_events(), 1u);
+  EXPECT_FALSE(table.update(state(5, 1.0, Vec3(5, 0, 0))));  // the same state again: no
+  EXPECT_FALSE(table.local_desired(1.06).has_value());
+  EXPECT_TRUE(table.update(state(5, 1.1, Vec3(5, 0, 0))));  // a newer one: back
+  EXPECT_TRUE(table.local_desired(1.11).has_value());
+  EXPECT_EQ(table.stale_events(), 1u);
+  table.drop(2);  // not an in-neighbour, never heard: nothing happens
+  EXPECT_TRUE(table.local_desired(1.12).has_value());
+}
+
 TEST(NeighborTable, StaleNeighbourIsCountedOncePerEpisode) {
   const TeamConfig cfg = five_agent({"team.follower_mode=local"});
   const MissionGuidance g(4, cfg);

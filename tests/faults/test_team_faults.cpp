@@ -320,6 +320,44 @@ TEST(TeamFaults, RealTimeStalledInNeighbourIsDroppedAtItsDeadlineAndTakenBack) {
     EXPECT_EQ(j["processes"]["agent " + std::to_string(id)], "exited with status 0") << id;
 }
 
+// Real time: a killed leader's states stop; every other agent's reader of
+// them misses its 0.25 s DEADLINE and declares the leader lost (the team
+// holds its formation and lands). The neighbour timeout (simulated time) is
+// 1 s here, so the deadline must have done it.
+TEST(TeamFaults, RealTimeKilledLeaderIsLostAtItsStateDeadline) {
+  ft::LiveRun l(launch({"--realtime", "--set", "plan.segment_duration=2", "--set",
+                        "control.neighbor_timeout=1.0"}));
+  ASSERT_TRUE(l.wait_line("mission start at", 60.0)) << l.err();
+  std::this_thread::sleep_for(10s);
+  const auto pid = l.child({"--id", "1"});
+  ASSERT_TRUE(pid) << l.err();
+  const auto killed_at = ft::WallClock::now();
+  ASSERT_EQ(::kill(*pid, SIGKILL), 0);
+  double slowest = 0.0;
+  for (int id = 2; id <= 5; ++id) {
+    const std::string who = "continuum-agent " + std::to_string(id) +
+                            ": leader 1 lost (its state DEADLINE was missed";
+    const auto at = l.wait_line(who, 3.0);
+    ASSERT_TRUE(at) << who << "\n" << l.err();
+    slowest = std::max(slowest, seconds(*at - killed_at));
+  }
+  const int status = l.finish(120.0);
+  std::printf("leader 1 SIGKILL (real time) -> the four others declared it lost within %.3f s "
+              "(wall), by its state DEADLINE\n",
+              slowest);
+  EXPECT_LT(slowest, 0.6);  // 0.25 s and a state period, plus delivery
+  EXPECT_EQ(status, 4) << l.err();
+  const json j = parse(l.out(), l.err());
+  EXPECT_EQ(j["processes"]["agent 1"], "killed by SIGKILL");
+  EXPECT_EQ(j["monitor"]["lost_leaders"], json::array({1})) << j["monitor"].dump(2);
+  for (int id = 2; id <= 5; ++id) {
+    const std::string k = std::to_string(id);
+    EXPECT_EQ(j["processes"]["agent " + k], "exited with status 0") << k << "\n" << l.err();
+    EXPECT_EQ(j["monitor"]["agents"][k]["last_mode"], "landed") << k;
+  }
+  EXPECT_EQ(j["sim"]["crashes"], json::array({1})) << j["sim"].dump(2);
+}
+
 // Lockstep, the same stall: the team waits for agent 5 (wall time is not
 // simulated time), the deadlines missed meanwhile are counted, and the flight
 // is identical to an undisturbed one.

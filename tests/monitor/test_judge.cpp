@@ -298,6 +298,20 @@ TEST(LiveTable, FixedLineCountColourOnlyWhenAskedAndViolationsNamed) {
   EXPECT_EQ(off.find("VIOLATED  "), std::string::npos);
   EXPECT_NE(off.find("-0.300"), std::string::npos);
   EXPECT_NE(off.find("[not judged]"), std::string::npos);
+  // A follower in fallback, a leader whose state DEADLINE passed: both named
+  // on their lines, and the table keeps its height.
+  EXPECT_EQ(plain.find("fallback"), std::string::npos);
+  EXPECT_EQ(plain.find("silent"), std::string::npos);
+  agents[4].fallback = true;
+  agents[1].silent = true;
+  const std::string flagged = cm::live_table(ev, &e, agents, j, cm::PositionSource::kTruth, false);
+  EXPECT_EQ(lines(flagged), cm::live_table_lines(ev));
+  const auto line_of = [&](const std::string& who) {
+    const auto at = flagged.find("\n" + who);
+    return flagged.substr(at + 1, flagged.find('\n', at + 1) - at - 1);
+  };
+  EXPECT_NE(line_of("4 F").find("400 fallback"), std::string::npos) << flagged;
+  EXPECT_NE(line_of("1 L").find("400 silent"), std::string::npos) << flagged;
   // No sample yet: still the same shape.
   EXPECT_EQ(lines(cm::live_table(ev, nullptr, {}, cm::Judge(ev), cm::PositionSource::kAuto, false)),
             cm::live_table_lines(ev));

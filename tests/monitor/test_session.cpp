@@ -197,6 +197,29 @@ TEST(Session, AnAgentWhoseStatesStopIsLostAndTheFlightEnds) {
   EXPECT_EQ(j["samples"].get<int>(), 171);
 }
 
+// The node reports missed state DEADLINEs; the session counts those of an
+// agent that flies (not before its first state, not after the flight) and
+// says them per agent in the summary.
+TEST(Session, StateDeadlinesAreCountedWhileTheAgentFlies) {
+  const auto cfg = cm::testing::team_config();
+  cm::Session s(cfg, {});
+  const int quiet = s.evaluator().ids().back();
+  s.on_state_deadline(quiet, 5);  // nothing heard from it yet: not counted
+  Flight f;
+  f.inject = [&](cm::Session& session, std::uint64_t, double t) {
+    if (t >= 1.0 && t < 1.02) session.on_state_deadline(quiet, 2);
+  };
+  fly(s, f);
+  ASSERT_TRUE(s.flight_ended());
+  s.on_state_deadline(quiet, 7);  // after the flight: not counted
+  const auto j = s.summary_json(s.finish(false, false));
+  const auto& a = j["faults"]["agents"][std::to_string(quiet)];
+  EXPECT_EQ(a["state_deadlines_missed"], 2) << j["faults"].dump(2);  // one tick at t = 1.015 s
+  EXPECT_EQ(j["faults"]["agents"][std::to_string(s.evaluator().ids().front())]
+               ["state_deadlines_missed"],
+            0);
+}
+
 TEST(Session, AStateFarInThePastIsRejected) {
   const auto cfg = cm::testing::team_config();
   cm::Session s(cfg, {});
