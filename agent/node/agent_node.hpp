@@ -142,7 +142,7 @@ class AgentNode {
   std::set<int> silent_;
   std::set<int> dropped_;
   std::map<int, std::uint64_t> state_deadlines_missed_;  ///< under mutex_, while flying
-  std::uint64_t sensor_deadlines_missed_ = 0;             ///< under mutex_, while flying
+  std::uint64_t sensor_deadlines_missed_ = 0;            ///< under mutex_, while flying
   std::optional<std::chrono::steady_clock::time_point> sim_lost_at_;  ///< under mutex_
   std::atomic<bool> sim_lost_{false};
   double sim_silent_s_ = 0.0;

@@ -75,7 +75,8 @@ void AliveWatch::on_liveliness_changed(fdds::DataReader*, const fdds::Liveliness
 
 void AliveWatch::on_requested_incompatible_qos(fdds::DataReader*,
                                                const fdds::RequestedIncompatibleQosStatus& s) {
-  if (!incompatible_reported_.exchange(true)) report_incompatible_qos(topic_, true, s.last_policy_id);
+  if (!incompatible_reported_.exchange(true))
+    report_incompatible_qos(topic_, true, s.last_policy_id);
 }
 
 }  // namespace continuum::dds

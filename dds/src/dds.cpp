@@ -110,11 +110,20 @@ fdds::DataReaderQos reader_qos(const Participant& p, Qos qos, const Watch& watch
 void report_incompatible_qos(const std::string& topic, bool reader, std::uint32_t policy_id) {
   const char* name = "a";
   switch (policy_id) {
-    case fdds::DEADLINE_QOS_POLICY_ID: name = "its DEADLINE"; break;
-    case fdds::LIVELINESS_QOS_POLICY_ID: name = "its LIVELINESS"; break;
-    case fdds::RELIABILITY_QOS_POLICY_ID: name = "its RELIABILITY"; break;
-    case fdds::DURABILITY_QOS_POLICY_ID: name = "its DURABILITY"; break;
-    default: break;
+    case fdds::DEADLINE_QOS_POLICY_ID:
+      name = "its DEADLINE";
+      break;
+    case fdds::LIVELINESS_QOS_POLICY_ID:
+      name = "its LIVELINESS";
+      break;
+    case fdds::RELIABILITY_QOS_POLICY_ID:
+      name = "its RELIABILITY";
+      break;
+    case fdds::DURABILITY_QOS_POLICY_ID:
+      name = "its DURABILITY";
+      break;
+    default:
+      break;
   }
   std::fprintf(stderr,
                "continuum: DDS %s on %s cannot match a %s: %s QoS policy (id %u) is incompatible; "

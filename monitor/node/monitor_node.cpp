@@ -60,24 +60,24 @@ MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe
     ids_.push_back(id);
   }
   if (subscribe_truth) {
-    truth_ = std::make_unique<TruthReader>(participant_, cdds::topics::ground_truth(),
-                                           cdds::Qos::kLossless, [this](const msg::GroundTruth& m) {
-                                             TruthFrame f;
-                                             f.tick = m.tick();
-                                             f.time_s = m.time_s();
-                                             f.contacts = m.contacts();
-                                             for (const auto& v : m.vehicles()) {
-                                               f.positions_m[v.id()] =
-                                                   cdds::from_msg(v.position_m());
-                                               if (v.crashed()) f.crashed.insert(v.id());
-                                             }
-                                             {
-                                               std::lock_guard<std::mutex> lock(mutex_);
-                                               inbox_.truths.push_back(std::move(f));
-                                             }
-                                             cv_.notify_one();
-                                           },
-                                           cdds::Watch{state_deadline_s, {}});
+    truth_ = std::make_unique<TruthReader>(
+        participant_, cdds::topics::ground_truth(), cdds::Qos::kLossless,
+        [this](const msg::GroundTruth& m) {
+          TruthFrame f;
+          f.tick = m.tick();
+          f.time_s = m.time_s();
+          f.contacts = m.contacts();
+          for (const auto& v : m.vehicles()) {
+            f.positions_m[v.id()] = cdds::from_msg(v.position_m());
+            if (v.crashed()) f.crashed.insert(v.id());
+          }
+          {
+            std::lock_guard<std::mutex> lock(mutex_);
+            inbox_.truths.push_back(std::move(f));
+          }
+          cv_.notify_one();
+        },
+        cdds::Watch{state_deadline_s, {}});
   }
   mission_ =
       std::make_unique<MissionReader>(participant_, cdds::topics::mission(), cdds::Qos::kLatched,

@@ -331,8 +331,8 @@ std::string live_table(const Evaluator& ev, const Evaluation* latest,
       }
     }
     os << (a.seen ? std::to_string(a.last_tick) : "-") << (a.mission_complete ? " done" : "")
-       << (a.fallback ? paint(" fallback", kYellow) : "") << (a.silent ? paint(" silent", kRed) : "")
-       << "\n";
+       << (a.fallback ? paint(" fallback", kYellow) : "")
+       << (a.silent ? paint(" silent", kRed) : "") << "\n";
   }
   std::string total = "so far:";
   for (Constraint c : kConstraints) {

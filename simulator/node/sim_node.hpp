@@ -49,7 +49,7 @@ struct SimStats {
   /// writers (all vehicles), requested by each vehicle's command reader.
   std::uint64_t sensor_deadlines_missed = 0;
   std::map<int, std::uint64_t> command_deadlines_missed;
-  bool flight_done = false;                   ///< every agent landed after its plan
+  bool flight_done = false;  ///< every agent landed after its plan
   /// Wall time from sending tick k's frames to the last command of tick k (us), lockstep only.
   std::vector<float> roundtrip_us;
 };
@@ -106,7 +106,7 @@ class SimNode {
   std::size_t answers_ = 0;  ///< commands in for the current tick
   std::uint64_t current_tick_ = 0;
   std::atomic<bool> have_mission_{false};
-  std::atomic<bool> started_{false};  ///< ticking: a lost command writer is a dead agent
+  std::atomic<bool> started_{false};       ///< ticking: a lost command writer is a dead agent
   std::atomic<double> world_time_s_{0.0};  ///< for messages from DDS threads
   std::atomic<bool> flight_over_{false};   ///< every vehicle done: streams pause
   std::chrono::steady_clock::time_point tick_sent_{};  ///< this tick's frames went out (mutex_)

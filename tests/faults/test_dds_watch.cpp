@@ -90,14 +90,15 @@ TEST(DdsWatch, AKilledAgentsTokenIsLostWithinItsLeaseOthersStayAlive) {
   std::mutex m;
   std::map<int, Clock::time_point> lost_at;
   for (int id = 1; id <= 3; ++id) {
-    watches.push_back(std::make_unique<cdds::AliveWatch>(
-        fx.participant(), cdds::topics::alive(id), lease_s, [&, id](bool alive) {
-          std::lock_guard<std::mutex> lock(m);
-          if (!alive) lost_at.emplace(id, Clock::now());
-        }));
+    watches.push_back(std::make_unique<cdds::AliveWatch>(fx.participant(), cdds::topics::alive(id),
+                                                         lease_s, [&, id](bool alive) {
+                                                           std::lock_guard<std::mutex> lock(m);
+                                                           if (!alive)
+                                                             lost_at.emplace(id, Clock::now());
+                                                         }));
     agents.push_back(std::make_unique<ft::Proc>(
-        std::vector<std::string>{fx.bin("continuum-agent"), "--id", std::to_string(id),
-                                 "--config", cfg, "--domain", d},
+        std::vector<std::string>{fx.bin("continuum-agent"), "--id", std::to_string(id), "--config",
+                                 cfg, "--domain", d},
         fx.path("agent" + std::to_string(id) + ".err")));
   }
   const auto give_up = Clock::now() + 20s;

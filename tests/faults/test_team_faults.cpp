@@ -269,8 +269,8 @@ json flight_figures(const json& j) {
 // only the DDS deadline can have made 4 fall back.
 TEST(TeamFaults, RealTimeStalledInNeighbourIsDroppedAtItsDeadlineAndTakenBack) {
   std::vector<std::string> extra = kStallSets;
-  for (const char* s : {"--realtime", "--set", "plan.segment_duration=2", "--set",
-                        "control.neighbor_timeout=1.0"})
+  for (const char* s :
+       {"--realtime", "--set", "plan.segment_duration=2", "--set", "control.neighbor_timeout=1.0"})
     extra.emplace_back(s);
   ft::LiveRun l(launch(extra));
   ASSERT_TRUE(l.wait_line("mission start at", 60.0)) << l.err();
@@ -303,18 +303,18 @@ TEST(TeamFaults, RealTimeStalledInNeighbourIsDroppedAtItsDeadlineAndTakenBack) {
   ASSERT_GT(f4["fallback_states"].get<std::uint64_t>(), 0u) << j["monitor"]["faults"].dump(2);
   const double fallback_s =
       f4["last_fallback_s"].get<double>() - f4["first_fallback_s"].get<double>();
-  std::printf("monitor: follower 4 in fallback for %llu states over %.3f s (sim); 4 counted %d "
-              "missed deadlines, the monitor %d of 5's states, the sim %d of 5's commands\n",
-              static_cast<unsigned long long>(f4["fallback_states"].get<std::uint64_t>()),
-              fallback_s, f4["deadlines_missed"].get<int>(),
-              j["monitor"]["faults"]["agents"]["5"]["state_deadlines_missed"].get<int>(),
-              j["sim"]["command_deadlines_missed"].value("5", 0));
+  std::printf(
+      "monitor: follower 4 in fallback for %llu states over %.3f s (sim); 4 counted %d "
+      "missed deadlines, the monitor %d of 5's states, the sim %d of 5's commands\n",
+      static_cast<unsigned long long>(f4["fallback_states"].get<std::uint64_t>()), fallback_s,
+      f4["deadlines_missed"].get<int>(),
+      j["monitor"]["faults"]["agents"]["5"]["state_deadlines_missed"].get<int>(),
+      j["sim"]["command_deadlines_missed"].value("5", 0));
   EXPECT_LT(fallback_s, 0.8);  // the stall less the deadline, plus delivery
   EXPECT_GE(f4["deadlines_missed"].get<int>(), 1);
   EXPECT_GE(j["monitor"]["faults"]["agents"]["5"]["state_deadlines_missed"].get<int>(), 1);
   EXPECT_GE(j["sim"]["command_deadlines_missed"].value("5", 0), 1) << j["sim"].dump(2);
-  EXPECT_NE(l.err().find("continuum-sim: agent 5: no motor command within its"),
-            std::string::npos);
+  EXPECT_NE(l.err().find("continuum-sim: agent 5: no motor command within its"), std::string::npos);
   EXPECT_TRUE(j["sim"]["lost_agents"].empty()) << j["sim"].dump(2);
   for (int id = 1; id <= 5; ++id)
     EXPECT_EQ(j["processes"]["agent " + std::to_string(id)], "exited with status 0") << id;
@@ -325,8 +325,8 @@ TEST(TeamFaults, RealTimeStalledInNeighbourIsDroppedAtItsDeadlineAndTakenBack) {
 // holds its formation and lands). The neighbour timeout (simulated time) is
 // 1 s here, so the deadline must have done it.
 TEST(TeamFaults, RealTimeKilledLeaderIsLostAtItsStateDeadline) {
-  ft::LiveRun l(launch({"--realtime", "--set", "plan.segment_duration=2", "--set",
-                        "control.neighbor_timeout=1.0"}));
+  ft::LiveRun l(launch(
+      {"--realtime", "--set", "plan.segment_duration=2", "--set", "control.neighbor_timeout=1.0"}));
   ASSERT_TRUE(l.wait_line("mission start at", 60.0)) << l.err();
   std::this_thread::sleep_for(10s);
   const auto pid = l.child({"--id", "1"});
@@ -335,16 +335,17 @@ TEST(TeamFaults, RealTimeKilledLeaderIsLostAtItsStateDeadline) {
   ASSERT_EQ(::kill(*pid, SIGKILL), 0);
   double slowest = 0.0;
   for (int id = 2; id <= 5; ++id) {
-    const std::string who = "continuum-agent " + std::to_string(id) +
-                            ": leader 1 lost (its state DEADLINE was missed";
+    const std::string who =
+        "continuum-agent " + std::to_string(id) + ": leader 1 lost (its state DEADLINE was missed";
     const auto at = l.wait_line(who, 3.0);
     ASSERT_TRUE(at) << who << "\n" << l.err();
     slowest = std::max(slowest, seconds(*at - killed_at));
   }
   const int status = l.finish(120.0);
-  std::printf("leader 1 SIGKILL (real time) -> the four others declared it lost within %.3f s "
-              "(wall), by its state DEADLINE\n",
-              slowest);
+  std::printf(
+      "leader 1 SIGKILL (real time) -> the four others declared it lost within %.3f s "
+      "(wall), by its state DEADLINE\n",
+      slowest);
   EXPECT_LT(slowest, 0.6);  // 0.25 s and a state period, plus delivery
   EXPECT_EQ(status, 4) << l.err();
   const json j = parse(l.out(), l.err());
@@ -377,11 +378,12 @@ TEST(TeamFaults, LockstepStallIsCountedAndChangesNothing) {
   ASSERT_TRUE(a.contains("agents") && b.contains("agents")) << r.err << "\n" << l.err();
   EXPECT_EQ(flight_figures(a).dump(), flight_figures(b).dump());
   const json& fb = b["monitor"]["faults"]["agents"];
-  std::printf("lockstep stall %.1f s: the sim counted %d of agent 5's command deadlines, agent 4 "
-              "%d, the monitor %d of 5's states; the flight is the undisturbed one\n",
-              std::chrono::duration<double>(kStall).count(),
-              b["sim"]["command_deadlines_missed"].value("5", 0),
-              fb["4"]["deadlines_missed"].get<int>(), fb["5"]["state_deadlines_missed"].get<int>());
+  std::printf(
+      "lockstep stall %.1f s: the sim counted %d of agent 5's command deadlines, agent 4 "
+      "%d, the monitor %d of 5's states; the flight is the undisturbed one\n",
+      std::chrono::duration<double>(kStall).count(),
+      b["sim"]["command_deadlines_missed"].value("5", 0), fb["4"]["deadlines_missed"].get<int>(),
+      fb["5"]["state_deadlines_missed"].get<int>());
   EXPECT_GE(b["sim"]["command_deadlines_missed"].value("5", 0), 1) << b["sim"].dump(2);
   EXPECT_GE(fb["4"]["deadlines_missed"].get<int>(), 1);
   EXPECT_GE(fb["5"]["state_deadlines_missed"].get<int>(), 1);

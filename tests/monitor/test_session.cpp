@@ -215,9 +215,9 @@ TEST(Session, StateDeadlinesAreCountedWhileTheAgentFlies) {
   const auto j = s.summary_json(s.finish(false, false));
   const auto& a = j["faults"]["agents"][std::to_string(quiet)];
   EXPECT_EQ(a["state_deadlines_missed"], 2) << j["faults"].dump(2);  // one tick at t = 1.015 s
-  EXPECT_EQ(j["faults"]["agents"][std::to_string(s.evaluator().ids().front())]
-               ["state_deadlines_missed"],
-            0);
+  EXPECT_EQ(
+      j["faults"]["agents"][std::to_string(s.evaluator().ids().front())]["state_deadlines_missed"],
+      0);
 }
 
 TEST(Session, AStateFarInThePastIsRejected) {

@@ -114,7 +114,7 @@ class Session {
     std::optional<double> first_fallback_s;  ///< stamp of the first
     std::optional<double> last_fallback_s;   ///< stamp of the last
     std::uint32_t mocap_gaps = 0, stale_neighbor_events = 0, link_lost = 0, rejected = 0;
-    std::uint32_t deadlines_missed = 0;         ///< as the agent reports them
+    std::uint32_t deadlines_missed = 0;        ///< as the agent reports them
     std::uint64_t state_deadlines_missed = 0;  ///< its state stream's, seen by this monitor
     std::optional<double> failsafe_at_s;
     std::optional<double> land_at_s;  ///< stamp of its first state in kLand
