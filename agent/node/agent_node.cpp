@@ -21,8 +21,10 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
   for (const AgentSpec& a : cfg.agents) team_ids_.insert(a.id);
   const double lease_s = cfg.faults.liveliness_lease_s;
   // Every periodic stream carries a DEADLINE (wall clock) sized to its rate,
-  // the same on both ends so that they match (docs/topics.md).
-  const double control_deadline_s = deadline_s(cfg.faults, cfg.sim.control_rate_hz);
+  // the same on both ends so that they match (docs/topics.md); the 400 Hz
+  // sensor and command streams only in real time, as the simulator's.
+  const double control_deadline_s =
+      opt.lockstep ? 0.0 : deadline_s(cfg.faults, cfg.sim.control_rate_hz);
   const double state_deadline_s = deadline_s(cfg.faults, cfg.control.mocap_rate_hz);
   // The simulator and teammates learn that this process died within one lease.
   alive_ = std::make_unique<dds::AliveToken>(participant_, dds::topics::alive(id), lease_s);

@@ -91,6 +91,17 @@ fdds::DataWriterQos writer_qos(const Participant& p, Qos qos, const Watch& watch
   fdds::DataWriterQos q;
   p.publisher()->get_default_datawriter_qos(q);
   apply_preset(q, qos, 512);
+  if (qos == Qos::kLossless) {
+    // KEEP_LAST on the writer side: a reliable KEEP_ALL writer blocks once a
+    // reader has left 512 samples unacknowledged, and a reader in a killed
+    // process stays matched until its participant's lease expires (3 s here,
+    // 20 s by default): every teammate's state writer then blocked the team
+    // (seen once the simulator found dead agents in 0.5 s instead of 4 s). A
+    // live reader 512 samples behind loses the oldest instead, and is told
+    // (on_sample_lost, counted by Reader::samples_lost).
+    q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+    q.history().depth = 512;
+  }
   apply_watch(q, watch);
   q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(1, 0);
   q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
@@ -125,11 +136,11 @@ void report_incompatible_qos(const std::string& topic, bool reader, std::uint32_
     default:
       break;
   }
-  std::fprintf(stderr,
-               "continuum: DDS %s on %s cannot match a %s: %s QoS policy (id %u) is incompatible; "
-               "do both processes load the same faults section?\n",
-               reader ? "reader" : "writer", topic.c_str(), reader ? "writer" : "reader", name,
-               policy_id);
+  std::fprintf(
+      stderr,
+      "continuum: DDS %s on %s cannot match a %s: %s QoS policy (id %u) is incompatible; "
+      "do both processes load the same faults section, and run --realtime both or neither?\n",
+      reader ? "reader" : "writer", topic.c_str(), reader ? "writer" : "reader", name, policy_id);
 }
 
 }  // namespace continuum::dds

@@ -135,6 +135,7 @@ int main(int argc, char** argv) {
   std::signal(SIGTERM, on_signal);
 
   bool interrupted = false, timed_out = false;
+  std::uint64_t samples_lost = 0;  // by the DDS writers, before this monitor had them
   try {
     cm::MonitorNode node(domain, session->evaluator().ids(), !no_truth, cfg.faults,
                          cfg.control.mocap_rate_hz);
@@ -182,6 +183,7 @@ int main(int argc, char** argv) {
         drawn_lines = session->live_table_lines();
       }
     }
+    samples_lost = node.samples_lost();
     if (show_live) {
       std::string table = session->live_table(colour);
       if (tty && drawn_lines > 0) table = "\x1b[" + std::to_string(drawn_lines) + "A\x1b[J" + table;
@@ -199,6 +201,7 @@ int main(int argc, char** argv) {
   try {
     verdict = session->finish(interrupted, timed_out);
     summary = session->summary_json(verdict);
+    summary["dds_samples_lost"] = samples_lost;
     if (!json_file.empty()) cm::write_json_file(json_file, summary);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "continuum-monitor: %s\n", e.what());
@@ -208,6 +211,11 @@ int main(int argc, char** argv) {
     std::cout << summary.dump(2) << std::endl;
   else
     std::cout << session->summary_text(verdict) << std::flush;
+  if (samples_lost > 0)
+    std::fprintf(stderr,
+                 "continuum-monitor: %llu samples were dropped by their writers before this "
+                 "monitor had them (it fell more than 512 samples behind); judged without them\n",
+                 static_cast<unsigned long long>(samples_lost));
   if (verdict.exit_code != 0)
     std::fprintf(stderr, "continuum-monitor: %s\n", verdict.reason.c_str());
   return verdict.exit_code;

@@ -139,6 +139,12 @@ std::map<int, std::uint64_t> MonitorNode::take_deadline_misses() {
   return out;
 }
 
+std::uint64_t MonitorNode::samples_lost() const {
+  std::uint64_t n = truth_ ? truth_->samples_lost() : 0;
+  for (const auto& r : states_) n += r->samples_lost();
+  return n;
+}
+
 bool MonitorNode::all_matched() const {
   for (const auto& r : states_)
     if (r->matched() == 0) return false;

@@ -45,6 +45,10 @@ class MonitorNode {
   /// matched a writer: from now on no sample of the team is missed.
   bool all_matched() const;
 
+  /// Samples the writers of states and ground truth dropped before this
+  /// monitor had them (it was more than their history behind).
+  std::uint64_t samples_lost() const;
+
   /// Per agent, the DEADLINEs its state stream missed since the last call
   /// (wall clock: in lockstep the whole team pauses when one vehicle is slow).
   std::map<int, std::uint64_t> take_deadline_misses();

@@ -38,8 +38,12 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
       participant_(opt.domain_id, "continuum-sim") {
   vehicles_.reserve(cfg.agents.size());
   // Every periodic stream carries a DEADLINE sized to its rate, the same on
-  // both ends so that they match, in both modes (docs/topics.md).
-  const double control_deadline_s = deadline_s(cfg.faults, cfg.sim.control_rate_hz);
+  // both ends so that they match (docs/topics.md). The 400 Hz sensor and
+  // command streams only in real time: in lockstep a miss could only be
+  // counted, and their per-sample deadline timers cost 10-20 % of the
+  // lockstep speed (README).
+  const double control_deadline_s =
+      opt.realtime ? deadline_s(cfg.faults, cfg.sim.control_rate_hz) : 0.0;
   const double state_deadline_s = deadline_s(cfg.faults, cfg.control.mocap_rate_hz);
   alive_ = std::make_unique<dds::AliveToken>(participant_, dds::topics::sim_alive(),
                                              cfg.faults.liveliness_lease_s);

@@ -129,3 +129,39 @@ TEST(DdsWatch, AKilledAgentsTokenIsLostWithinItsLeaseOthersStayAlive) {
   EXPECT_EQ(lost_at.count(3), 0u);
   EXPECT_TRUE(watches[1]->alive() && watches[2]->alive());
 }
+
+// A reliable writer whose reader's process was killed: Fast DDS keeps that
+// reader matched until its participant's lease expires (3 s in the localhost
+// profile), and the writer must not block on it meanwhile (states at 60 Hz
+// times a lockstep speed-up fill 512 samples in under 2 s).
+TEST(DdsWatch, AReaderInAKilledProcessDoesNotBlockAWriter) {
+  ft::DdsFixture fx;
+  // Follower 4 in local mode reads agent 1's states (an in-neighbour).
+  const std::string cfg = fx.config("local.yaml", {"team.follower_mode=local"});
+  using StateWriter = cdds::Writer<msg::AgentState, msg::AgentStatePubSubType>;
+  StateWriter w(fx.participant(), cdds::topics::state(1), cdds::Qos::kLossless,
+                cdds::Watch{continuum::deadline_s(continuum::FaultParams{}, 60.0), {}});
+  ft::Proc agent({fx.bin("continuum-agent"), "--id", "4", "--config", cfg, "--domain",
+                  std::to_string(fx.domain())},
+                 fx.path("agent.err"));
+  ASSERT_TRUE(ft::wait_matched(w)) << agent.err();
+  agent.signal(SIGKILL);
+  agent.wait(5.0);
+  msg::AgentState s;
+  s.id(1);
+  double slowest_s = 0.0;
+  int refused = 0;
+  const auto start = Clock::now();
+  for (int i = 0; i < 2000; ++i) {
+    s.tick(static_cast<std::uint64_t>(i));
+    const auto t0 = Clock::now();
+    if (!w.write(s)) ++refused;
+    slowest_s = std::max(slowest_s, std::chrono::duration<double>(Clock::now() - t0).count());
+  }
+  const double total_s = std::chrono::duration<double>(Clock::now() - start).count();
+  std::printf("2000 states to a killed reader (still matched: %d): %.3f s, slowest write %.4f s\n",
+              w.matched(), total_s, slowest_s);
+  EXPECT_EQ(refused, 0);
+  EXPECT_LT(slowest_s, 0.1);  // a blocked write waits max_blocking_time, 1 s
+  EXPECT_LT(total_s, 2.5);    // before the lease could have unmatched it
+}

@@ -79,6 +79,10 @@ TEST(TeamFaults, AgentKilledItsVehicleFallsANeighbourFallsBackOthersLand) {
     EXPECT_EQ(j["processes"][p], "exited with status 0") << p << "\n" << l.err();
   const json& sim = j["sim"];
   ASSERT_TRUE(sim["lost_agents"].contains("5")) << sim.dump(2);
+  // Nobody else: the teammates' state writers must not block on the dead
+  // agent's readers (DdsWatch.AReaderInAKilledProcessDoesNotBlockAWriter).
+  EXPECT_EQ(sim["lost_agents"].size(), 1u) << sim.dump(2);
+  EXPECT_EQ(l.err().find(" hung, silent for"), std::string::npos) << l.err();
   EXPECT_EQ(sim["crashes"], json::array({5})) << sim.dump(2);
   EXPECT_TRUE(sim["flight_done"].get<bool>()) << sim.dump(2);  // the other four landed
   const json& mon = j["monitor"];
@@ -360,8 +364,8 @@ TEST(TeamFaults, RealTimeKilledLeaderIsLostAtItsStateDeadline) {
 }
 
 // Lockstep, the same stall: the team waits for agent 5 (wall time is not
-// simulated time), the deadlines missed meanwhile are counted, and the flight
-// is identical to an undisturbed one.
+// simulated time), the state deadlines missed meanwhile are counted, and the
+// flight is identical to an undisturbed one.
 TEST(TeamFaults, LockstepStallIsCountedAndChangesNothing) {
   const auto r = run(launch(kStallSets), 300);
   const json a = parse(r.out, r.err);
@@ -379,12 +383,12 @@ TEST(TeamFaults, LockstepStallIsCountedAndChangesNothing) {
   EXPECT_EQ(flight_figures(a).dump(), flight_figures(b).dump());
   const json& fb = b["monitor"]["faults"]["agents"];
   std::printf(
-      "lockstep stall %.1f s: the sim counted %d of agent 5's command deadlines, agent 4 "
-      "%d, the monitor %d of 5's states; the flight is the undisturbed one\n",
-      std::chrono::duration<double>(kStall).count(),
-      b["sim"]["command_deadlines_missed"].value("5", 0), fb["4"]["deadlines_missed"].get<int>(),
+      "lockstep stall %.1f s: agent 4 counted %d missed state deadlines (of 5), the "
+      "monitor %d of 5's states; the flight is the undisturbed one\n",
+      std::chrono::duration<double>(kStall).count(), fb["4"]["deadlines_missed"].get<int>(),
       fb["5"]["state_deadlines_missed"].get<int>());
-  EXPECT_GE(b["sim"]["command_deadlines_missed"].value("5", 0), 1) << b["sim"].dump(2);
+  // No DEADLINE on the 400 Hz streams in lockstep (docs/topics.md).
+  EXPECT_TRUE(b["sim"]["command_deadlines_missed"].empty()) << b["sim"].dump(2);
   EXPECT_GE(fb["4"]["deadlines_missed"].get<int>(), 1);
   EXPECT_GE(fb["5"]["state_deadlines_missed"].get<int>(), 1);
   EXPECT_EQ(fb["4"]["fallback_states"], a["monitor"]["faults"]["agents"]["4"]["fallback_states"]);

@@ -38,7 +38,8 @@ enum class Qos {
   /// the lockstep protocol re-sends what is lost (docs/topics.md).
   kStream,
   /// Samples nobody may miss (ground truth and states for the monitor and logs):
-  /// reliable, keep all; a slow reader applies back-pressure instead of losing data.
+  /// reliable; the reader keeps all (4096), the writer its last 512, so a dead
+  /// reader cannot block it and a live one that far behind is told what it lost.
   kLossless,
   /// Commands for late joiners too (mission start): reliable, transient local, keep last 1.
   kLatched,
@@ -187,6 +188,9 @@ class Reader : private fdds::DataReaderListener {
 
   int matched() const { return matched_.load(); }
   std::uint64_t deadlines_missed() const { return deadlines_missed_.load(); }
+  /// Samples a reliable writer dropped before this reader had them (it was
+  /// more than the writer's history behind).
+  std::uint64_t samples_lost() const { return samples_lost_.load(); }
   fdds::DataReader* get() const { return reader_; }
 
  private:
@@ -199,6 +203,9 @@ class Reader : private fdds::DataReaderListener {
                                      const fdds::RequestedIncompatibleQosStatus& s) override {
     if (!incompatible_reported_.exchange(true))
       report_incompatible_qos(topic_, true, s.last_policy_id);
+  }
+  void on_sample_lost(fdds::DataReader*, const fdds::SampleLostStatus& s) override {
+    samples_lost_.store(static_cast<std::uint64_t>(s.total_count));
   }
   void on_data_available(fdds::DataReader* r) override {
     fdds::SampleInfo info;
@@ -220,6 +227,7 @@ class Reader : private fdds::DataReaderListener {
   std::atomic<int> matched_{0};
   std::atomic<std::uint64_t> deadlines_missed_{0};
   std::atomic<bool> incompatible_reported_{false};
+  std::atomic<std::uint64_t> samples_lost_{0};
   fdds::DataReader* reader_ = nullptr;
 };
 
