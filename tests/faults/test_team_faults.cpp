@@ -383,8 +383,9 @@ TEST(TeamFaults, LockstepStallIsCountedAndChangesNothing) {
   EXPECT_EQ(flight_figures(a).dump(), flight_figures(b).dump());
   const json& fb = b["monitor"]["faults"]["agents"];
   std::printf(
-      "lockstep stall %.1f s: agent 4 counted %d missed state deadlines (of 5), the "
-      "monitor %d of 5's states; the flight is the undisturbed one\n",
+      "lockstep stall %.1f s: agent 4 counted %d missed state deadlines (5's and the "
+      "leaders': the whole team paused), the monitor %d of 5's states; the flight is the "
+      "undisturbed one\n",
       std::chrono::duration<double>(kStall).count(), fb["4"]["deadlines_missed"].get<int>(),
       fb["5"]["state_deadlines_missed"].get<int>());
   // No DEADLINE on the 400 Hz streams in lockstep (docs/topics.md).

@@ -49,13 +49,12 @@ struct FaultParams {
   /// under load, and a false loss stops a vehicle.
   double liveliness_lease_s = 0.5;
   /// key deadline_periods: DEADLINE (wall clock) of every periodic stream, in
-  /// periods of its rate: sensor frames and motor commands at
-  /// simulation.control_rate (15 -> 37.5 ms at 400 Hz), states and ground
-  /// truth at control.mocap_rate (15 -> 250 ms at 60 Hz). Offered by the
-  /// writers and requested by the readers in both modes, so endpoints match
-  /// whatever the mode; what a missed deadline triggers depends on it
-  /// (docs/reliability.md): with --realtime it acts, in lockstep (where wall
-  /// time is not simulated time) it is counted and never changes the flight.
+  /// periods of its rate: states and ground truth at control.mocap_rate (15 ->
+  /// 250 ms at 60 Hz) in both modes; sensor frames and motor commands at
+  /// simulation.control_rate (15 -> 37.5 ms at 400 Hz) with --realtime only.
+  /// Offered by the writers and requested by the readers. With --realtime a
+  /// miss acts; in lockstep (where wall time is not simulated time) it is
+  /// counted and never changes the flight (docs/reliability.md).
   double deadline_periods = 15.0;
   /// key mocap_loss_land (s, simulated): an airborne vehicle without a mocap
   /// fix for longer than this enters failsafe (attitude held level, descent,
