@@ -73,7 +73,9 @@ int main(int argc, char** argv) {
   app.add_option("--matched-file", matched_file,
                  "write a JSON line here once every in-neighbour's state topic is matched "
                  "(bench/discovery)");
-  app.add_flag("--realtime", realtime, "do not wait for in-neighbour states (real-time clock)");
+  app.add_flag("--realtime", realtime,
+               "real time, with a continuum-sim --realtime: wait for no in-neighbour state, and "
+               "act on missed DDS deadlines (docs/reliability.md)");
   std::string stats_file;
   app.add_option("--stats-file", stats_file,
                  "write this agent's statistics (JSON: samples rejected per reason, neighbour "

@@ -31,7 +31,8 @@ int main(int argc, char** argv) {
   app.add_option("--domain", opt.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--dds-profile", dds_profile,
                  "Fast DDS XML profile (default: $FASTRTPS_DEFAULT_PROFILES_FILE; docs/deploy.md)");
-  app.add_flag("--realtime", opt.realtime, "pace ticks by the wall clock (default: lockstep)");
+  app.add_flag("--realtime", opt.realtime,
+               "pace ticks by the wall clock (default: lockstep); the agents need --realtime too");
   app.add_option("--max-sim-time", opt.max_sim_time_s,
                  "stop at this simulated time (s); 0: run until stopped")
       ->check(CLI::NonNegativeNumber);
