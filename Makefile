@@ -57,6 +57,7 @@ bench: build
 	$(BUILD)/bin/bench_rtf
 	$(BUILD)/bin/paper_table1
 	$(BUILD)/bin/bench_discovery
+	FASTRTPS_DEFAULT_PROFILES_FILE=config/dds_localhost.xml $(BUILD)/bin/bench_liveliness
 
 format:
 	find core agent simulator monitor dds tools tests bench -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i

@@ -461,6 +461,7 @@ void AgentNode::run(const std::atomic<bool>& stop) {
     running_ = true;
   }
   auto last_frame = Clock::now();
+  auto last_turn = last_frame;
   std::uint64_t seen = frames_seen_.load();
   while (!stop.load()) {
     msg::SensorFrame f;
@@ -469,13 +470,21 @@ void AgentNode::run(const std::atomic<bool>& stop) {
       if (mismatch_) break;
       // The simulator died: frames stopped before this vehicle's flight was
       // done (a live simulator sends a frame at least every 0.1 s, re-sending
-      // one that got no answer). Liveliness lost while still matched says so
-      // after one lease of silence; silence alone after four (Fast DDS 2.9.1
-      // was seen to report a live simulator's liveliness as lost).
-      if (frames_seen_.load() > 0 && !done_) {
-        const auto silent = Clock::now() - last_frame;
-        const auto lease = std::chrono::duration<double>(cfg_.faults.liveliness_lease_s);
-        const bool by_liveliness = sim_lost_at_ && sensors_->matched() > 0 && silent > lease;
+      // one that got no answer). Its token lost while still matched says so
+      // after one lease of silence; silence alone after four (a simulator
+      // alive but hung). This loop turns every 50 ms: a longer gap means this
+      // process stalled, which makes everything look silent, so the decision
+      // waits for a turn on time.
+      const auto now = Clock::now();
+      const auto lease = std::chrono::duration<double>(cfg_.faults.liveliness_lease_s);
+      const bool own_stall = now - last_turn > lease / 2;
+      last_turn = now;
+      if (frames_seen_.load() > 0 && !done_ && !own_stall) {
+        const auto silent = now - last_frame;
+        // In lockstep the token must stay lost a lease more, as in the
+        // simulator: a simulator that only stalled is back by then.
+        const bool token_gone = sim_lost_at_ && (!opt_.lockstep || now - *sim_lost_at_ >= lease);
+        const bool by_liveliness = token_gone && sensors_->matched() > 0 && silent > lease;
         if (by_liveliness || silent > 4.0 * lease) {
           sim_silent_s_ = std::chrono::duration<double>(silent).count();
           sim_lost_ = true;

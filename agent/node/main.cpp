@@ -79,7 +79,7 @@ int main(int argc, char** argv) {
   std::string stats_file;
   app.add_option("--stats-file", stats_file,
                  "write this agent's statistics (JSON: samples rejected per reason, neighbour "
-                 "waits, mocap gaps, final mode) here at exit");
+                 "waits, DDS deadlines missed, mocap gaps, final mode) here at exit");
   app.add_option("--exit-after-silence", opt.sim_silence_s,
                  "exit when no sensor frame arrived for this long (s); 0: never")
       ->check(CLI::NonNegativeNumber);
@@ -132,6 +132,10 @@ int main(int argc, char** argv) {
         j["rejected"]["neighbor_state"][continuum::to_string(r)] = states.count(r);
         j["rejected"]["sensors"][continuum::to_string(r)] = sensors.count(r);
       }
+      j["deadlines_missed"]["sensors"] = node.sensor_deadlines_missed();
+      j["deadlines_missed"]["states"] = nlohmann::json::object();
+      for (const auto& [from, n] : node.state_deadlines_missed())
+        j["deadlines_missed"]["states"][std::to_string(from)] = n;
       j["sim_lost"] = node.sim_lost();
       j["neighbor_link"] = {{"offered", node.link_offered()}, {"lost", node.link_lost()}};
       j["config_mismatch"] = node.config_mismatch() ? nlohmann::json(*node.config_mismatch())

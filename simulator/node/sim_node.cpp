@@ -104,10 +104,10 @@ void SimNode::on_liveliness(std::size_t index, bool alive) {
   // Before the first tick a lost token is a process that has not started
   // properly; wait_for_team reports that. Once flying, check_silent decides.
   if (alive || v.lost || v.done || !started_.load()) {
-    v.liveliness_lost = false;
+    v.liveliness_lost_at.reset();
     return;
   }
-  v.liveliness_lost = true;
+  v.liveliness_lost_at = Clock::now();
   std::fprintf(stderr, "continuum-sim: agent %d: liveliness lost (%.3f s lease)\n", v.id,
                cfg_.faults.liveliness_lease_s);
   cv_.notify_all();
@@ -132,6 +132,21 @@ void SimNode::on_command_deadline(std::size_t index) {
 void SimNode::check_silent() {
   const double lease_s = cfg_.faults.liveliness_lease_s;
   const auto now = Clock::now();
+  const auto lease = std::chrono::duration<double>(lease_s);
+  // Evidence that this process still hears the team: another live vehicle
+  // answered this tick (lockstep) or within a lease (real time). When the
+  // simulator itself stalls, every token looks lost and every vehicle silent
+  // at once (seen once in CI: all five cut together); that is no reason to
+  // cut anyone. A vehicle alone has no witness.
+  auto others_heard = [&](const Vehicle& v) {
+    if (vehicles_.size() == 1) return true;
+    for (const auto& o : vehicles_) {
+      if (&o == &v || o.lost) continue;
+      if (opt_.realtime ? now - o.last_answer < lease : o.answered_tick == current_tick_)
+        return true;
+    }
+    return false;
+  };
   for (auto& v : vehicles_) {
     if (v.lost || v.done || v.answered_tick == current_tick_) continue;
     // In lockstep the clock starts with this tick's frames: while the
@@ -141,7 +156,12 @@ void SimNode::check_silent() {
     // Liveliness lost and a lease without an answer: the process is gone (a
     // live one under load that lost its token for a moment still answers).
     // Silence alone takes kSilentLeases: a process alive but hung.
-    const bool by_liveliness = v.liveliness_lost && silent_s >= lease_s;
+    // In lockstep the token must stay lost for a lease more: a process that
+    // only stalled (its token lapsed) is back by then, and a stall must not
+    // change a lockstep flight; in real time a lapsed lease is a lost vehicle.
+    const bool token_gone =
+        v.liveliness_lost_at && (opt_.realtime || now - *v.liveliness_lost_at >= lease);
+    const bool by_liveliness = token_gone && silent_s >= lease_s && others_heard(v);
     if (by_liveliness || silent_s > kSilentLeases * lease_s) {
       v.lost = true;
       std::fprintf(stderr, "continuum-sim: agent %d %s, silent for %.3f s\n", v.id,
@@ -195,6 +215,9 @@ bool SimNode::wait_for_team(const std::atomic<bool>& stop) {
 
 void SimNode::publish_sensors() {
   for (auto& v : vehicles_) {
+    // Nobody reads a cut vehicle's frames any more; writing them would only
+    // fill a dead process's shared-memory port.
+    if (v.motors_cut) continue;
     const SensorFrame& s = world_.sensors(v.id);
     frame_.tick(s.tick);
     frame_.time_s(s.time_s);

@@ -10,6 +10,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <vector>
 
 #include "continuum.h"
@@ -71,8 +72,9 @@ class SimNode {
     std::unique_ptr<dds::Reader<msg::MotorCommand, msg::MotorCommandPubSubType>> command;
     std::unique_ptr<dds::AliveWatch> alive;  ///< its agent's liveliness token
     MotorCommand last{};
-    bool done = false;                                    ///< its agent said the flight is over
-    bool liveliness_lost = false;                         ///< its agent's token lost (mutex_)
+    bool done = false;  ///< its agent said the flight is over
+    /// Wall time its agent's token was reported lost, if it is (mutex_).
+    std::optional<std::chrono::steady_clock::time_point> liveliness_lost_at;
     bool lost = false;                                    ///< its agent is gone (check_silent)
     bool motors_cut = false;                              ///< lost, and the world was told
     std::chrono::steady_clock::time_point last_answer{};  ///< wall time of its latest command

@@ -198,6 +198,9 @@ TEST(SampleValidation, AgentRejectsAndCountsEveryClass) {
   EXPECT_EQ(se["not_finite"], 2 * kRounds) << j.dump(2);
   EXPECT_EQ(se["future"], kRounds) << j.dump(2);
   EXPECT_TRUE(j["config_mismatch"].is_null());
+  // Real time: the deadlines it watched are in its stats (per teammate read).
+  EXPECT_TRUE(j["deadlines_missed"]["sensors"].is_number()) << j.dump(2);
+  EXPECT_TRUE(j["deadlines_missed"]["states"].is_object()) << j.dump(2);
   EXPECT_NE(agent.err().find("wrong_id"), std::string::npos) << agent.err();
 }
 

@@ -63,10 +63,11 @@ TEST(TeamFaults, AgentKilledItsVehicleFallsANeighbourFallsBackOthersLand) {
   const int status = l.finish(300.0);
   const double reaction = seconds(*lost - killed_at);
   std::printf("agent 5 SIGKILL -> simulator stops its motors after %.3f s (wall)\n", reaction);
-  // Its liveliness token's lease (0.5 s), checked on every wake-up of the
+  // Its liveliness token's lease (0.5 s) and, in lockstep, a lease more with
+  // the token lost (a stall is over by then), checked on every wake-up of the
   // simulator's tick wait (at least every 0.1 s); 8 leases of silence would
   // be 4 s.
-  EXPECT_LT(reaction, 1.5);
+  EXPECT_LT(reaction, 2.0);
   EXPECT_NE(l.err().find("continuum-sim: agent 5 lost its liveliness"), std::string::npos)
       << l.err();
   EXPECT_EQ(status, 4) << l.err();
@@ -168,9 +169,9 @@ TEST(TeamFaults, SimulatorKilledAgentsFailsafeAndExitLauncherNonZero) {
   }
   std::printf("simulator SIGKILL -> every agent in failsafe and exiting after %.3f s (wall)\n",
               slowest);
-  // Its token's lease (0.5 s) and as long without a frame, checked every
-  // 50 ms; silence alone would take 4 leases (2 s).
-  EXPECT_LT(slowest, 1.5);
+  // Its token's lease (0.5 s) and, in lockstep, a lease more with the token
+  // lost, checked every 50 ms; silence alone would take 4 leases (2 s).
+  EXPECT_LT(slowest, 2.0);
   EXPECT_EQ(l.finish(60.0), 4) << l.err();
   EXPECT_NE(l.err().find("sim killed by SIGKILL"), std::string::npos) << l.err();
   const json j = parse(l.out(), l.err());
@@ -322,6 +323,34 @@ TEST(TeamFaults, RealTimeStalledInNeighbourIsDroppedAtItsDeadlineAndTakenBack) {
   EXPECT_TRUE(j["sim"]["lost_agents"].empty()) << j["sim"].dump(2);
   for (int id = 1; id <= 5; ++id)
     EXPECT_EQ(j["processes"]["agent " + std::to_string(id)], "exited with status 0") << id;
+}
+
+// Lockstep, the simulator itself stalls for 0.8 s: longer than the 0.5 s
+// lease, so every agent's view of its token lapses, and every vehicle looks
+// silent to it at once. Nothing may be cut and nobody may exit: the flight is
+// the undisturbed one (seen once in CI before the simulator wanted a witness
+// and a lasting loss: all five vehicles cut together).
+TEST(TeamFaults, LockstepSimulatorStallChangesNothing) {
+  const auto r = run(launch({}), 300);
+  const json a = parse(r.out, r.err);
+  ft::LiveRun l(launch({}));
+  wait_airborne(l);
+  const auto pid = l.child({"--stats-file"});  // only the sim gets one from the launcher
+  ASSERT_TRUE(pid) << l.err();
+  ASSERT_EQ(::kill(*pid, SIGSTOP), 0);
+  std::this_thread::sleep_for(800ms);
+  ASSERT_EQ(::kill(*pid, SIGCONT), 0);
+  const int status = l.finish(300.0);
+  EXPECT_EQ(status, 0) << l.err();
+  const json b = parse(l.out(), l.err());
+  ASSERT_TRUE(a.contains("agents") && b.contains("agents")) << r.err << "\n" << l.err();
+  EXPECT_EQ(flight_figures(a).dump(), flight_figures(b).dump());
+  EXPECT_TRUE(b["sim"]["lost_agents"].empty()) << b["sim"].dump(2);
+  for (int id = 1; id <= 5; ++id)
+    EXPECT_EQ(b["processes"]["agent " + std::to_string(id)], "exited with status 0") << id;
+  std::printf(
+      "simulator stalled 0.8 s in lockstep: nobody cut, the flight is the undisturbed one%s\n",
+      l.err().find("liveliness lost") != std::string::npos ? " (tokens lapsed meanwhile)" : "");
 }
 
 // Real time: a killed leader's states stop; every other agent's reader of

@@ -9,9 +9,9 @@
 // killed one was never reported lost. MANUAL_BY_TOPIC is renewed per writer,
 // by its own heartbeats, and a reliable writer sends one on every
 // assert_liveliness(), even with no sample written (a best-effort writer does
-// not: only its data would renew it). Measured here: a killed token's watchers
-// are told 0.49-0.50 s after a kill -9 with a 0.5 s lease, four processes on
-// the domain (docs/reliability.md).
+// not: only its data would renew it). Measured here (bench/liveliness): with
+// four processes on the domain and a 0.5 s lease, a killed AUTOMATIC writer
+// was never reported lost, a MANUAL_BY_TOPIC one after 0.50 s.
 #pragma once
 
 #include <atomic>
