@@ -9,6 +9,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <condition_variable>
 #include <fstream>
@@ -70,7 +71,9 @@ class LiveRun {
     return at;
   }
 
-  /// Pid of the launcher's child whose command line holds every word of `words`.
+  /// Pid of the launcher's child whose command line holds `words` one after
+  /// the other ({"--id", "5"}: not any "--id" and any "5", which a domain id
+  /// of 5 would also give).
   std::optional<pid_t> child(const std::vector<std::string>& words) const {
     std::ifstream in("/proc/" + std::to_string(pid_) + "/task/" + std::to_string(pid_) +
                      "/children");
@@ -82,13 +85,8 @@ class LiveRun {
       std::vector<std::string> args;
       std::string a;
       while (std::getline(ss, a, '\0')) args.push_back(a);
-      bool all = true;
-      for (const auto& w : words) {
-        bool found = false;
-        for (const auto& x : args) found = found || x == w;
-        all = all && found;
-      }
-      if (all && !args.empty()) return c;
+      const auto at = std::search(args.begin(), args.end(), words.begin(), words.end());
+      if (!words.empty() && at != args.end()) return c;
     }
     return std::nullopt;
   }
