@@ -40,8 +40,9 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
           std::lock_guard<std::mutex> lock(mutex_);
           if (alive) {
             dead_neighbors_.erase(j);
+            token_lost_at_.erase(j);
           } else {
-            dead_neighbors_.insert(j);
+            token_lost_at_.emplace(j, Clock::now());
             std::fprintf(stderr, "continuum-agent %d: agent %d: liveliness lost (%.3f s lease)\n",
                          id_, j, cfg_.faults.liveliness_lease_s);
           }
@@ -246,6 +247,7 @@ void AgentNode::on_neighbor_sample(int j, const msg::AgentState& s) {
   if (cfg_.agent(j).role == Role::kLeader)
     leader_stamp_[j] = std::max(leader_stamp_[j], sample.stamp_s);
   dead_neighbors_.erase(j);
+  token_lost_at_.erase(j);
   silent_.erase(j);
   // Received, so the lockstep wait for this tick is over either way; the
   // impaired link then decides whether the stack ever sees it.
@@ -268,8 +270,13 @@ void AgentNode::feed_neighbors(std::uint64_t up_to_tick, double now_s,
   if (opt_.lockstep && !pending_.empty()) {
     // Deterministic lockstep: every in-neighbour's state of the last state tick
     // before this one must be in before the setpoint is formed.
-    const auto deadline = Clock::now() + std::chrono::duration<double>(opt_.neighbor_wait_s);
+    const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                                             std::chrono::duration<double>(opt_.neighbor_wait_s));
+    const auto confirm = std::chrono::duration<double>(confirm_loss_s(cfg_.faults, true));
     auto have_all = [&] {
+      // A teammate whose token has stayed lost that long is dead, not stalled.
+      for (const auto& [j, at] : token_lost_at_)
+        if (Clock::now() - at >= confirm) dead_neighbors_.insert(j);
       for (const auto& [j, q] : pending_) {
         // A teammate that died sends nothing more: waiting for it would only
         // slow the team; its state goes stale and the stack falls back.
@@ -279,7 +286,14 @@ void AgentNode::feed_neighbors(std::uint64_t up_to_tick, double now_s,
       }
       return true;
     };
-    if (!cv_.wait_until(lock, deadline, have_all)) {
+    bool ready = have_all();
+    // Woken by samples and token changes, and every 50 ms for a loss to be
+    // confirmed.
+    while (!ready && Clock::now() < deadline) {
+      cv_.wait_until(lock, std::min(deadline, Clock::now() + std::chrono::milliseconds(50)));
+      ready = have_all();
+    }
+    if (!ready) {
       ++neighbor_timeouts_;
       // Silent for the whole wait: treated as dead until it is heard again,
       // so the team is not slowed by a teammate that will never answer
@@ -481,9 +495,11 @@ void AgentNode::run(const std::atomic<bool>& stop) {
       last_turn = now;
       if (frames_seen_.load() > 0 && !done_ && !own_stall) {
         const auto silent = now - last_frame;
-        // In lockstep the token must stay lost a lease more, as in the
-        // simulator: a simulator that only stalled is back by then.
-        const bool token_gone = sim_lost_at_ && (!opt_.lockstep || now - *sim_lost_at_ >= lease);
+        // In lockstep the token must stay lost a while, as in the simulator
+        // (confirm_loss_s): a simulator that only stalled is back by then.
+        const auto confirm =
+            std::chrono::duration<double>(confirm_loss_s(cfg_.faults, opt_.lockstep));
+        const bool token_gone = sim_lost_at_ && now - *sim_lost_at_ >= confirm;
         const bool by_liveliness = token_gone && sensors_->matched() > 0 && silent > lease;
         if (by_liveliness || silent > 4.0 * lease) {
           sim_silent_s_ = std::chrono::duration<double>(silent).count();

@@ -133,7 +133,10 @@ class AgentNode {
   std::vector<std::unique_ptr<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>> leaders_;
   std::map<int, double> leader_stamp_;  ///< under mutex_
   std::optional<int> lost_leader_;
-  std::set<int> dead_neighbors_;  ///< under mutex_: in-neighbours whose liveliness is lost
+  std::set<int> dead_neighbors_;  ///< under mutex_: in-neighbours taken for dead
+  /// Under mutex_: when an in-neighbour's token was reported lost (it is dead
+  /// once that lasts confirm_loss_s).
+  std::map<int, std::chrono::steady_clock::time_point> token_lost_at_;
   std::vector<std::unique_ptr<dds::AliveWatch>> watches_;  ///< in-neighbours' liveliness
   std::unique_ptr<dds::AliveWatch> sim_alive_;
   /// Under mutex_: teammates whose state DEADLINE passed with --realtime and

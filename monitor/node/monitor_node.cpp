@@ -9,7 +9,9 @@ namespace cdds = continuum::dds;
 
 MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth,
                          const FaultParams& faults, double state_rate_hz)
-    : participant_(domain, "continuum-monitor") {
+    : confirm_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+          std::chrono::duration<double>(confirm_loss_s(faults, true)))),
+      participant_(domain, "continuum-monitor") {
   const double state_deadline_s = deadline_s(faults, state_rate_hz);
   // One reader per agent topic: per-vehicle topics are the design (topics.hpp).
   for (int id : ids) {
@@ -109,7 +111,7 @@ std::vector<int> MonitorNode::take_lost() {
   std::lock_guard<std::mutex> lock(mutex_);
   const auto now = std::chrono::steady_clock::now();
   for (auto it = lost_since_.begin(); it != lost_since_.end();) {
-    if (now - it->second < std::chrono::milliseconds(100)) {
+    if (now - it->second < confirm_) {
       ++it;
       continue;
     }

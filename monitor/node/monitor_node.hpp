@@ -53,8 +53,10 @@ class MonitorNode {
   /// (wall clock: in lockstep the whole team pauses when one vehicle is slow).
   std::map<int, std::uint64_t> take_deadline_misses();
 
-  /// Agents whose process died: its liveliness token was lost at least
-  /// 100 ms ago while still matched (an orderly exit unmatches at once), or no
+  /// Agents whose process died: its liveliness token has been lost for
+  /// confirm_loss_s (three leases: the monitor does not know the mode, and a
+  /// stall is not a death) while still matched (an orderly exit unmatches at
+  /// once), or no
   /// state came from it for kSilent (wall) while a teammate's states went on
   /// for kLag_s of simulated time past its last one. Each id is returned once.
   std::vector<int> take_lost();
@@ -70,6 +72,7 @@ class MonitorNode {
   std::condition_variable cv_;
   Inbox inbox_;
   std::map<std::size_t, std::chrono::steady_clock::time_point> lost_since_;  ///< reader index
+  std::chrono::steady_clock::duration confirm_;  ///< how long a lost token must stay lost
   // Declared after the queue and before the readers: readers go first, the
   // participant last, and no callback outlives the queue.
   continuum::dds::Participant participant_;

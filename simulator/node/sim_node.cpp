@@ -156,11 +156,11 @@ void SimNode::check_silent() {
     // Liveliness lost and a lease without an answer: the process is gone (a
     // live one under load that lost its token for a moment still answers).
     // Silence alone takes kSilentLeases: a process alive but hung.
-    // In lockstep the token must stay lost for a lease more: a process that
-    // only stalled (its token lapsed) is back by then, and a stall must not
-    // change a lockstep flight; in real time a lapsed lease is a lost vehicle.
-    const bool token_gone =
-        v.liveliness_lost_at && (opt_.realtime || now - *v.liveliness_lost_at >= lease);
+    // In lockstep the token must stay lost a while (confirm_loss_s): a
+    // process that only stalled is back by then, and a stall must not change
+    // a lockstep flight; in real time a lapsed lease is a lost vehicle.
+    const auto confirm = std::chrono::duration<double>(confirm_loss_s(cfg_.faults, !opt_.realtime));
+    const bool token_gone = v.liveliness_lost_at && now - *v.liveliness_lost_at >= confirm;
     const bool by_liveliness = token_gone && silent_s >= lease_s && others_heard(v);
     if (by_liveliness || silent_s > kSilentLeases * lease_s) {
       v.lost = true;

@@ -63,11 +63,11 @@ TEST(TeamFaults, AgentKilledItsVehicleFallsANeighbourFallsBackOthersLand) {
   const int status = l.finish(300.0);
   const double reaction = seconds(*lost - killed_at);
   std::printf("agent 5 SIGKILL -> simulator stops its motors after %.3f s (wall)\n", reaction);
-  // Its liveliness token's lease (0.5 s) and, in lockstep, a lease more with
-  // the token lost (a stall is over by then), checked on every wake-up of the
-  // simulator's tick wait (at least every 0.1 s); 8 leases of silence would
-  // be 4 s.
-  EXPECT_LT(reaction, 2.0);
+  // Its liveliness token's lease (0.5 s) and, in lockstep, three more with
+  // the token lost (confirm_loss_s: a stall is over by then), checked on
+  // every wake-up of the simulator's tick wait (at least every 0.1 s); 8
+  // leases of silence would be 4 s.
+  EXPECT_LT(reaction, 3.0);
   EXPECT_NE(l.err().find("continuum-sim: agent 5 lost its liveliness"), std::string::npos)
       << l.err();
   EXPECT_EQ(status, 4) << l.err();
@@ -169,9 +169,9 @@ TEST(TeamFaults, SimulatorKilledAgentsFailsafeAndExitLauncherNonZero) {
   }
   std::printf("simulator SIGKILL -> every agent in failsafe and exiting after %.3f s (wall)\n",
               slowest);
-  // Its token's lease (0.5 s) and, in lockstep, a lease more with the token
-  // lost, checked every 50 ms; silence alone would take 4 leases (2 s).
-  EXPECT_LT(slowest, 2.0);
+  // Its token's lease and, in lockstep, three more with the token lost, or
+  // 4 leases (2 s) without a frame, whichever first, checked every 50 ms.
+  EXPECT_LT(slowest, 3.0);
   EXPECT_EQ(l.finish(60.0), 4) << l.err();
   EXPECT_NE(l.err().find("sim killed by SIGKILL"), std::string::npos) << l.err();
   const json j = parse(l.out(), l.err());

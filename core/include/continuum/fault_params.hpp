@@ -66,6 +66,15 @@ struct FaultParams {
 /// and bad values throw yaml::ConfigError.
 FaultParams parse_fault_params(const yaml::Node& section);
 
+/// How long (s, wall clock) a liveliness token must stay lost before its
+/// process is taken for dead. Real time: at once (a lapsed lease is a lost
+/// vehicle). Lockstep: three leases more, because a lockstep flight must not
+/// change when a process only stalls, and on this shared machine processes
+/// were seen to stall for about a second while a teammate was being killed.
+inline double confirm_loss_s(const FaultParams& f, bool lockstep) {
+  return lockstep ? 3.0 * f.liveliness_lease_s : 0.0;
+}
+
 /// The DEADLINE (s, wall clock) of a stream published at `rate_hz`.
 inline double deadline_s(const FaultParams& f, double rate_hz) {
   return f.deadline_periods / rate_hz;
