@@ -12,8 +12,7 @@ namespace continuum::agent {
 
 namespace {
 using Clock = std::chrono::steady_clock;
-StateSample to_sample(const msg::AgentState& s);  // below
-}  // namespace
+}
 
 AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cfg,
                      const AgentNodeOptions& opt)
@@ -23,16 +22,14 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
   // Every periodic stream carries a DEADLINE (wall clock) sized to its rate,
   // the same on both ends so that they match (docs/topics.md); the 400 Hz
   // sensor and command streams only in real time, as the simulator's.
-  const double control_deadline_s =
-      opt.lockstep ? 0.0 : deadline_s(cfg.faults, cfg.sim.control_rate_hz);
-  const double state_deadline_s = deadline_s(cfg.faults, cfg.control.mocap_rate_hz);
+  const double control_deadline = control_deadline_s(cfg, !opt.lockstep);
+  const double state_deadline = state_deadline_s(cfg);
   // The simulator and teammates learn that this process died within one lease.
   alive_ = std::make_unique<dds::AliveToken>(participant_, dds::topics::alive(id), lease_s);
   command_ = std::make_unique<dds::Writer<msg::MotorCommand, msg::MotorCommandPubSubType>>(
-      participant_, dds::topics::command(id), dds::Qos::kStream,
-      dds::Watch{control_deadline_s, {}});
+      participant_, dds::topics::command(id), dds::Qos::kStream, dds::Watch{control_deadline, {}});
   state_ = std::make_unique<dds::Writer<msg::AgentState, msg::AgentStatePubSubType>>(
-      participant_, dds::topics::state(id), dds::Qos::kLossless, dds::Watch{state_deadline_s, {}});
+      participant_, dds::topics::state(id), dds::Qos::kLossless, dds::Watch{state_deadline, {}});
   auto watch_teammate = [this, lease_s](int j) {
     // A teammate whose process died sends nothing more: no lockstep wait for it.
     watches_.push_back(std::make_unique<dds::AliveWatch>(
@@ -60,7 +57,7 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
           std::make_unique<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>(
               participant_, dds::topics::state(j), dds::Qos::kLossless,
               [this, j](const msg::AgentState& s) { on_neighbor_sample(j, s); },
-              dds::Watch{state_deadline_s, [this, j] { on_state_deadline(j); }}));
+              dds::Watch{state_deadline, [this, j] { on_state_deadline(j); }}));
       watch_teammate(j);
     }
   }
@@ -72,13 +69,13 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
     leaders_.push_back(std::make_unique<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>(
         participant_, dds::topics::state(l), dds::Qos::kLossless,
         [this, l](const msg::AgentState& s) {
-          const StateSample sample = to_sample(s);
+          const StateSample sample = dds::state_sample_from_msg(s);
           if (check_state(sample, l, team_ids_, cfg_.faults.samples, std::nullopt)) return;
           std::lock_guard<std::mutex> lock(mutex_);
           leader_stamp_[l] = std::max(leader_stamp_[l], sample.stamp_s);
           silent_.erase(l);
         },
-        dds::Watch{state_deadline_s, [this, l] { on_state_deadline(l); }}));
+        dds::Watch{state_deadline, [this, l] { on_state_deadline(l); }}));
   }
   mission_ = std::make_unique<dds::Reader<msg::MissionCommand, msg::MissionCommandPubSubType>>(
       participant_, dds::topics::mission(), dds::Qos::kLatched,
@@ -107,7 +104,7 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
         }
         handle(f);
       },
-      dds::Watch{control_deadline_s, [this] {
+      dds::Watch{control_deadline, [this] {
                    std::lock_guard<std::mutex> lock(mutex_);
                    if (flying()) ++sensor_deadlines_missed_;
                  }});
@@ -160,28 +157,6 @@ std::uint64_t AgentNode::sensor_deadlines_missed() const {
   return sensor_deadlines_missed_;
 }
 
-namespace {
-
-std::string hex(std::uint64_t v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "0x%016llx", static_cast<unsigned long long>(v));
-  return buf;
-}
-
-StateSample to_sample(const msg::AgentState& s) {
-  StateSample out;
-  out.id = s.id();
-  out.stamp_s = s.stamp_s();
-  out.mode = s.mode();
-  out.position_m = dds::from_msg(s.position_m());
-  out.velocity_m_s = dds::from_msg(s.velocity_m_s());
-  out.desired_position_m = dds::from_msg(s.desired_position_m());
-  out.global_desired_m = dds::from_msg(s.global_desired_m());
-  return out;
-}
-
-}  // namespace
-
 void AgentNode::reject_state(int j, SampleReject r, int claimed_id) {
   // The first of each reason is worth a line; the counts say the rest.
   if (state_rejects_.count(r) == 0)
@@ -199,12 +174,14 @@ void AgentNode::check_fingerprint(std::uint64_t theirs, const std::string& who) 
     // Airborne, refusing would drop the vehicle: say so once and fly on.
     if (!late_mismatch_reported_)
       std::fprintf(stderr, "continuum-agent %d: %s carries configuration fingerprint %s, not %s\n",
-                   id_, who.c_str(), hex(theirs).c_str(), hex(cfg_.fingerprint).c_str());
+                   id_, who.c_str(), fingerprint_hex(theirs).c_str(),
+                   fingerprint_hex(cfg_.fingerprint).c_str());
     late_mismatch_reported_ = true;
     return;
   }
   mismatch_ = "configuration mismatch: this agent loaded " + cfg_.file + " (fingerprint " +
-              hex(cfg_.fingerprint) + "), " + who + " carries fingerprint " + hex(theirs) +
+              fingerprint_hex(cfg_.fingerprint) + "), " + who + " carries fingerprint " +
+              fingerprint_hex(theirs) +
               " (a different --config file or --set); refusing the mission";
   cv_.notify_all();
 }
@@ -234,7 +211,7 @@ RejectCounts AgentNode::rejected_states() const {
 }
 
 void AgentNode::on_neighbor_sample(int j, const msg::AgentState& s) {
-  const StateSample sample = to_sample(s);
+  const StateSample sample = dds::state_sample_from_msg(s);
   std::lock_guard<std::mutex> lock(mutex_);
   // Identity and numbers here; time when the sample is handed to the stack,
   // against the tick's simulated time (the receive thread has no clock that
@@ -379,7 +356,7 @@ void AgentNode::step(const msg::SensorFrame& f) {
                      "continuum-agent %d: in-neighbour %d silent (no state within its %.3f s "
                      "DEADLINE) at t = %.3f s: flying the global desired position until it is "
                      "heard again\n",
-                     id_, j, deadline_s(cfg_.faults, cfg_.control.mocap_rate_hz), t);
+                     id_, j, state_deadline_s(cfg_), t);
       }
     if (f.tick() > 0) {
       const double rate = cfg_.sim.control_rate_hz;

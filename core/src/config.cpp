@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -488,6 +489,20 @@ std::uint64_t fnv1a64(std::string_view bytes) {
     h *= 1099511628211ull;
   }
   return h;
+}
+
+std::string fingerprint_hex(std::uint64_t fingerprint) {
+  char buf[19];
+  std::snprintf(buf, sizeof buf, "0x%016llx", static_cast<unsigned long long>(fingerprint));
+  return buf;
+}
+
+double state_deadline_s(const TeamConfig& cfg) {
+  return deadline_s(cfg.faults, cfg.control.mocap_rate_hz);
+}
+
+double control_deadline_s(const TeamConfig& cfg, bool realtime) {
+  return realtime ? deadline_s(cfg.faults, cfg.sim.control_rate_hz) : 0.0;
 }
 
 TeamConfig parse_team_config(const yaml::Node& root) {

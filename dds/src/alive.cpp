@@ -63,7 +63,6 @@ void AliveWatch::on_liveliness_changed(fdds::DataReader*, const fdds::Liveliness
   // (alive_count_change -1 with not_alive unchanged), which is not a loss.
   if (s.not_alive_count_change > 0 && s.alive_count == 0) {
     alive_.store(false);
-    losses_.fetch_add(1);
     if (on_change_) on_change_(false);
   } else if (s.alive_count_change > 0) {
     alive_.store(true);

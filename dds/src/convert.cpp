@@ -56,4 +56,16 @@ MotorCommand from_msg(const msg::MotorCommand& c) {
   return out;
 }
 
+StateSample state_sample_from_msg(const msg::AgentState& s) {
+  StateSample out;
+  out.id = s.id();
+  out.stamp_s = s.stamp_s();
+  out.mode = s.mode();
+  out.position_m = from_msg(s.position_m());
+  out.velocity_m_s = from_msg(s.velocity_m_s());
+  out.desired_position_m = from_msg(s.desired_position_m());
+  out.global_desired_m = from_msg(s.global_desired_m());
+  return out;
+}
+
 }  // namespace continuum::dds

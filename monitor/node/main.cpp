@@ -137,8 +137,7 @@ int main(int argc, char** argv) {
   bool interrupted = false, timed_out = false;
   std::uint64_t samples_lost = 0;  // by the DDS writers, before this monitor had them
   try {
-    cm::MonitorNode node(domain, session->evaluator().ids(), !no_truth, cfg.faults,
-                         cfg.control.mocap_rate_hz);
+    cm::MonitorNode node(domain, session->evaluator().ids(), !no_truth, cfg);
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     auto last_draw = start - live_period;

@@ -8,16 +8,16 @@ namespace continuum::monitor {
 namespace cdds = continuum::dds;
 
 MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth,
-                         const FaultParams& faults, double state_rate_hz)
+                         const TeamConfig& cfg)
     : confirm_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-          std::chrono::duration<double>(confirm_loss_s(faults, true)))),
+          std::chrono::duration<double>(confirm_loss_s(cfg.faults, true)))),
       participant_(domain, "continuum-monitor") {
-  const double state_deadline_s = deadline_s(faults, state_rate_hz);
+  const double state_deadline = state_deadline_s(cfg);
   // One reader per agent topic: per-vehicle topics are the design (topics.hpp).
   for (int id : ids) {
     const std::size_t index = states_.size();
     alive_.push_back(std::make_unique<cdds::AliveWatch>(
-        participant_, cdds::topics::alive(id), faults.liveliness_lease_s,
+        participant_, cdds::topics::alive(id), cfg.faults.liveliness_lease_s,
         [this, index](bool alive) {
           std::lock_guard<std::mutex> lock(mutex_);
           if (alive)
@@ -25,7 +25,7 @@ MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe
           else
             lost_since_.emplace(index, std::chrono::steady_clock::now());
         }));
-    cdds::Watch watch{state_deadline_s, [this, id] {
+    cdds::Watch watch{state_deadline, [this, id] {
                         std::lock_guard<std::mutex> lock(mutex_);
                         ++deadline_misses_[id];
                       }};
@@ -79,7 +79,7 @@ MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe
           }
           cv_.notify_one();
         },
-        cdds::Watch{state_deadline_s, {}});
+        cdds::Watch{state_deadline, {}});
   }
   mission_ =
       std::make_unique<MissionReader>(participant_, cdds::topics::mission(), cdds::Qos::kLatched,

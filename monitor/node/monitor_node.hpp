@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "continuum.h"
+#include "continuum/config.hpp"
 #include "continuum/dds/alive.hpp"
 #include "continuum/dds/dds.hpp"
-#include "continuum/fault_params.hpp"
 #include "continuum/monitor/session.hpp"
 #include "continuumPubSubTypes.h"
 
@@ -31,10 +31,8 @@ struct Inbox {
 class MonitorNode {
  public:
   /// subscribe_truth false: no ground-truth reader at all (--no-truth).
-  /// faults: the agents' liveliness lease and the streams' deadlines;
-  /// state_rate_hz: the rate of states and ground truth (control.mocap_rate).
-  MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth,
-              const FaultParams& faults, double state_rate_hz);
+  /// cfg: the agents' liveliness lease and the streams' deadlines.
+  MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth, const TeamConfig& cfg);
   MonitorNode(const MonitorNode&) = delete;
   MonitorNode& operator=(const MonitorNode&) = delete;
 

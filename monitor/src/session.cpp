@@ -6,15 +6,7 @@
 #include <utility>
 
 namespace continuum::monitor {
-namespace {
-
-std::string hex(std::uint64_t v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "0x%016llx", static_cast<unsigned long long>(v));
-  return buf;
-}
-
-}  // namespace
+namespace {}  // namespace
 
 Session::Session(const TeamConfig& cfg, SessionOptions opt)
     : ev_(cfg),
@@ -79,8 +71,8 @@ void Session::on_state(const StateFrame& f) {
   const std::uint64_t mine = ev_.config().fingerprint;
   if (f.config_fingerprint != 0 && f.config_fingerprint != mine && !bad_input_)
     bad_input_ = "agent " + std::to_string(f.id) + " flies configuration fingerprint " +
-                 hex(f.config_fingerprint) + ", this monitor's is " + hex(mine) +
-                 " (a different --config or --set)";
+                 fingerprint_hex(f.config_fingerprint) + ", this monitor's is " +
+                 fingerprint_hex(mine) + " (a different --config or --set)";
   assembler_.add_state(f);
 }
 
@@ -111,8 +103,8 @@ void Session::on_mission(const MissionFrame& f) {
   const std::uint64_t mine = ev_.config().fingerprint;
   if (f.config_fingerprint != 0 && f.config_fingerprint != mine && !bad_input_)
     bad_input_ = "the MissionCommand is for configuration fingerprint " +
-                 hex(f.config_fingerprint) + ", this monitor's is " + hex(mine) +
-                 " (a different --config or --set)";
+                 fingerprint_hex(f.config_fingerprint) + ", this monitor's is " +
+                 fingerprint_hex(mine) + " (a different --config or --set)";
   phase_.command(f.mission_start_time_s, f.land_now);
 }
 

@@ -38,13 +38,9 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
       participant_(opt.domain_id, "continuum-sim") {
   vehicles_.reserve(cfg.agents.size());
   // Every periodic stream carries a DEADLINE sized to its rate, the same on
-  // both ends so that they match (docs/topics.md). The 400 Hz sensor and
-  // command streams only in real time: in lockstep a miss could only be
-  // counted, and their per-sample deadline timers cost 10-20 % of the
-  // lockstep speed (README).
-  const double control_deadline_s =
-      opt.realtime ? deadline_s(cfg.faults, cfg.sim.control_rate_hz) : 0.0;
-  const double state_deadline_s = deadline_s(cfg.faults, cfg.control.mocap_rate_hz);
+  // both ends so that they match (the 400 Hz ones in real time only).
+  const double control_deadline = control_deadline_s(cfg, opt.realtime);
+  const double state_deadline = state_deadline_s(cfg);
   alive_ = std::make_unique<dds::AliveToken>(participant_, dds::topics::sim_alive(),
                                              cfg.faults.liveliness_lease_s);
   for (std::size_t i = 0; i < cfg.agents.size(); ++i) {
@@ -52,7 +48,7 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
     v.id = cfg.agents[i].id;
     v.sensors = std::make_unique<dds::Writer<msg::SensorFrame, msg::SensorFramePubSubType>>(
         participant_, dds::topics::sensors(v.id), dds::Qos::kStream,
-        dds::Watch{control_deadline_s, {}});
+        dds::Watch{control_deadline, {}});
     vehicles_.push_back(std::move(v));
   }
   // Readers last: their callbacks index vehicles_, which must not move any more.
@@ -61,14 +57,14 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
         std::make_unique<dds::Reader<msg::MotorCommand, msg::MotorCommandPubSubType>>(
             participant_, dds::topics::command(vehicles_[i].id), dds::Qos::kStream,
             [this, i](const msg::MotorCommand& c) { on_command(i, c); },
-            dds::Watch{control_deadline_s, [this, i] { on_command_deadline(i); }});
+            dds::Watch{control_deadline, [this, i] { on_command_deadline(i); }});
     vehicles_[i].alive = std::make_unique<dds::AliveWatch>(
         participant_, dds::topics::alive(vehicles_[i].id), cfg.faults.liveliness_lease_s,
         [this, i](bool alive) { on_liveliness(i, alive); });
   }
   truth_ = std::make_unique<dds::Writer<msg::GroundTruth, msg::GroundTruthPubSubType>>(
       participant_, dds::topics::ground_truth(), dds::Qos::kLossless,
-      dds::Watch{state_deadline_s, {}});
+      dds::Watch{state_deadline, {}});
   mission_ = std::make_unique<dds::Reader<msg::MissionCommand, msg::MissionCommandPubSubType>>(
       participant_, dds::topics::mission(), dds::Qos::kLatched, [this](const msg::MissionCommand&) {
         have_mission_.store(true);
@@ -126,13 +122,17 @@ void SimNode::on_command_deadline(std::size_t index) {
     std::fprintf(stderr,
                  "continuum-sim: agent %d: no motor command within its %.4f s DEADLINE at t = "
                  "%.3f s: holding its last command\n",
-                 v.id, deadline_s(cfg_.faults, cfg_.sim.control_rate_hz), world_time_s_.load());
+                 v.id, control_deadline_s(cfg_, true), world_time_s_.load());
 }
 
 void SimNode::check_silent() {
   const double lease_s = cfg_.faults.liveliness_lease_s;
   const auto now = Clock::now();
   const auto lease = std::chrono::duration<double>(lease_s);
+  // In lockstep a token must stay lost a while (confirm_loss_s): a process
+  // that only stalled is back by then, and a stall must not change a lockstep
+  // flight; in real time a lapsed lease is a lost vehicle.
+  const auto confirm = std::chrono::duration<double>(confirm_loss_s(cfg_.faults, !opt_.realtime));
   // Evidence that this process still hears the team: another live vehicle
   // answered this tick (lockstep) or within a lease (real time). When the
   // simulator itself stalls, every token looks lost and every vehicle silent
@@ -153,13 +153,8 @@ void SimNode::check_silent() {
     // simulator itself waited for a dead teammate nobody could answer.
     const auto since = opt_.realtime ? v.last_answer : std::max(v.last_answer, tick_sent_);
     const double silent_s = std::chrono::duration<double>(now - since).count();
-    // Liveliness lost and a lease without an answer: the process is gone (a
-    // live one under load that lost its token for a moment still answers).
-    // Silence alone takes kSilentLeases: a process alive but hung.
-    // In lockstep the token must stay lost a while (confirm_loss_s): a
-    // process that only stalled is back by then, and a stall must not change
-    // a lockstep flight; in real time a lapsed lease is a lost vehicle.
-    const auto confirm = std::chrono::duration<double>(confirm_loss_s(cfg_.faults, !opt_.realtime));
+    // Token lost (and confirmed) and a lease without an answer: the process
+    // is gone. Silence alone takes kSilentLeases: a process alive but hung.
     const bool token_gone = v.liveliness_lost_at && now - *v.liveliness_lost_at >= confirm;
     const bool by_liveliness = token_gone && silent_s >= lease_s && others_heard(v);
     if (by_liveliness || silent_s > kSilentLeases * lease_s) {

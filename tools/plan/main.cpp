@@ -87,16 +87,11 @@ std::string ids(const std::vector<int>& v) {
   return s.empty() ? "none" : s;
 }
 
-std::string hex(std::uint64_t v) {
-  char buf[19];
-  std::snprintf(buf, sizeof buf, "0x%016llx", static_cast<unsigned long long>(v));
-  return buf;
-}
-
 void print_text(const Report& r, std::ostream& os) {
   const TeamConfig& c = *r.cfg;
   os << std::fixed << std::setprecision(4);
-  os << "config      " << c.file << " (fingerprint " << hex(c.fingerprint) << ")\n";
+  os << "config      " << c.file << " (fingerprint " << continuum::fingerprint_hex(c.fingerprint)
+     << ")\n";
   os << "team        " << c.agents.size() << (c.agents.size() == 1 ? " agent" : " agents")
      << ", dimension " << c.team.dimension << "; leaders " << ids(c.leader_ids()) << "; followers "
      << ids(c.follower_ids()) << "\n            epsilon " << c.team.epsilon_m << " m, delta "
@@ -159,7 +154,7 @@ nlohmann::json to_json(const Report& r) {
   const TeamConfig& c = *r.cfg;
   nlohmann::json j;
   j["file"] = c.file;
-  j["fingerprint"] = hex(c.fingerprint);
+  j["fingerprint"] = continuum::fingerprint_hex(c.fingerprint);
   j["dimension"] = c.team.dimension;
   j["epsilon"] = c.team.epsilon_m;
   j["delta"] = c.team.delta_m;

@@ -85,5 +85,17 @@ TeamConfig parse_team_config(const yaml::Node& root);
 std::string canonical_yaml(const yaml::Node& root);
 /// 64-bit FNV-1a; TeamConfig::fingerprint is fnv1a64(canonical_yaml(root)).
 std::uint64_t fnv1a64(std::string_view bytes);
+/// A fingerprint as the tools print it: 0x and 16 hex digits.
+std::string fingerprint_hex(std::uint64_t fingerprint);
+
+/// DEADLINE (s, wall clock) of the states and the ground truth, both at
+/// control.mocap_rate (faults.deadline_periods of them). Every writer and
+/// reader of those streams takes it from here, so that they match.
+double state_deadline_s(const TeamConfig& cfg);
+/// DEADLINE (s) of the sensor frames and motor commands, at
+/// simulation.control_rate: with --realtime only, 0 (none) in lockstep, where
+/// a miss could only be counted and the per-sample deadline timers cost 17-22 %
+/// of the single-vehicle speed (docs/topics.md).
+double control_deadline_s(const TeamConfig& cfg, bool realtime);
 
 }  // namespace continuum

@@ -38,8 +38,6 @@ class AliveToken {
   AliveToken(const AliveToken&) = delete;
   AliveToken& operator=(const AliveToken&) = delete;
 
-  int matched() const { return listener_.matched(); }
-
  private:
   Participant& p_;
   MatchCounter listener_;
@@ -62,7 +60,6 @@ class AliveWatch : private fdds::DataReaderListener {
 
   int matched() const { return matched_.load(); }
   bool alive() const { return alive_.load(); }
-  std::uint64_t losses() const { return losses_.load(); }  ///< times it was reported lost
 
  private:
   void on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) override;
@@ -78,7 +75,6 @@ class AliveWatch : private fdds::DataReaderListener {
   std::function<void(bool)> on_change_;
   std::atomic<int> matched_{0};
   std::atomic<bool> alive_{false};
-  std::atomic<std::uint64_t> losses_{0};
   std::atomic<bool> incompatible_reported_{false};
   fdds::DataReader* reader_ = nullptr;
 };

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "continuum.h"
+#include "continuum/sample_check.hpp"
 #include "continuum/types.hpp"
 
 namespace continuum::dds {
@@ -18,6 +19,9 @@ ImuSample imu_from_msg(const msg::SensorFrame& f);
 AttitudeEstimate attitude_from_msg(const msg::SensorFrame& f);
 
 msg::MotorCommand to_msg(std::uint64_t tick, const MotorCommand& c);
+
+/// What sample validation (check_state) judges of a teammate's AgentState.
+StateSample state_sample_from_msg(const msg::AgentState& s);
 MotorCommand from_msg(const msg::MotorCommand& c);
 
 }  // namespace continuum::dds
