@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "continuum/dds/convert.hpp"
+#include "continuum/dds/deadlines.hpp"
 #include "continuum/dds/topics.hpp"
 #include "continuum/schedule.hpp"
 
@@ -22,8 +23,8 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
   // Every periodic stream carries a DEADLINE (wall clock) sized to its rate,
   // the same on both ends so that they match (docs/topics.md); the 400 Hz
   // sensor and command streams only in real time, as the simulator's.
-  const double control_deadline = control_deadline_s(cfg, !opt.lockstep);
-  const double state_deadline = state_deadline_s(cfg);
+  const double control_deadline = dds::control_deadline_s(cfg, !opt.lockstep);
+  const double state_deadline = dds::state_deadline_s(cfg);
   // The simulator and teammates learn that this process died within one lease.
   alive_ = std::make_unique<dds::AliveToken>(participant_, dds::topics::alive(id), lease_s);
   command_ = std::make_unique<dds::Writer<msg::MotorCommand, msg::MotorCommandPubSubType>>(
@@ -356,11 +357,11 @@ void AgentNode::step(const msg::SensorFrame& f) {
                      "continuum-agent %d: in-neighbour %d silent (no state within its %.3f s "
                      "DEADLINE) at t = %.3f s: flying the global desired position until it is "
                      "heard again\n",
-                     id_, j, state_deadline_s(cfg_), t);
+                     id_, j, dds::state_deadline_s(cfg_), t);
       }
     if (f.tick() > 0) {
       const double rate = cfg_.sim.control_rate_hz;
-      const double state_rate = cfg_.control.mocap_rate_hz;
+      const double state_rate = cfg_.sim.mocap.rate_hz;
       feed_neighbors(last_state_tick(f.tick() - 1, rate, state_rate), t, lock);
     }
   }
@@ -368,8 +369,7 @@ void AgentNode::step(const msg::SensorFrame& f) {
   const MotorCommand cmd = stack_.update(t, last_imu_);
   // The state goes out before the command: the simulator starts the next tick
   // only after every command, so neighbours' states of tick k precede tick k+1.
-  const bool state_tick =
-      is_state_tick(f.tick(), cfg_.sim.control_rate_hz, cfg_.control.mocap_rate_hz);
+  const bool state_tick = is_state_tick(f.tick(), cfg_.sim.control_rate_hz, cfg_.sim.mocap.rate_hz);
   if (state_tick) publish_state(f.tick());
   last_cmd_ = cmd;
   msg::MotorCommand out = dds::to_msg(f.tick(), cmd);

@@ -24,7 +24,7 @@ FlightStack::FlightStack(int id, const TeamConfig& cfg)
       altitude_m_(cfg.team.altitude_m),
       nominal_dt_s_(1.0 / cfg.sim.control_rate_hz),
       guidance_(id, cfg),
-      estimator_(make_estimator(cfg.control, 1.0 / cfg.control.mocap_rate_hz)),
+      estimator_(make_estimator(cfg.control, 1.0 / cfg.sim.mocap.rate_hz)),
       pos_(cfg.control.position, cfg.control.velocity, cfg.sim.vehicle),
       att_(cfg.control.attitude, cfg.control.rate, cfg.sim.vehicle),
       mixer_(cfg.sim.vehicle) {
@@ -82,8 +82,7 @@ void FlightStack::abort_plan() {
 
 void FlightStack::start_takeoff(double t_s, const StateEstimate& est) {
   const Vec3 target = est.position_m + Vec3(0.0, 0.0, altitude_m_);
-  // Peak climb rate of the quintic is 15/8 of its mean rate.
-  const double T = 15.0 / 8.0 * altitude_m_ / cp_.takeoff_speed_m_s;
+  const double T = Quintic::duration_for_peak_speed(altitude_m_, cp_.takeoff_speed_m_s);
   takeoff_profile_ = Quintic(est.position_m, target, std::max(T, 1e-3));
   takeoff_t0_s_ = t_s;
   takeoff_started_ = true;

@@ -14,17 +14,9 @@ const AgentSpec& find_agent(int id, const TeamConfig& cfg) {
   throw std::invalid_argument("agent id " + std::to_string(id) + " is not in the team");
 }
 
-Eigen::MatrixXd leader_reference(const TeamConfig& cfg, const std::vector<int>& leaders) {
-  if (leaders.empty()) throw std::invalid_argument("the team has no leader");
-  Eigen::MatrixXd P0(static_cast<Eigen::Index>(leaders.size()), cfg.team.dimension);
-  for (std::size_t k = 0; k < leaders.size(); ++k) {
-    const Eigen::VectorXd& p = find_agent(leaders[k], cfg).position_m;
-    if (p.size() != cfg.team.dimension)
-      throw std::invalid_argument("agent " + std::to_string(leaders[k]) +
-                                  ": position has the wrong size");
-    P0.row(static_cast<Eigen::Index>(k)) = p.transpose();
-  }
-  return P0;
+Eigen::MatrixXd leader_reference(const TeamConfig& cfg) {
+  if (cfg.leader_ids().empty()) throw std::invalid_argument("the team has no leader");
+  return cfg.leader_reference();
 }
 
 const PlanSpec& planar_plan(const TeamConfig& cfg) {
@@ -41,7 +33,7 @@ MissionGuidance::MissionGuidance(int id, const TeamConfig& cfg)
       leader_(find_agent(id, cfg).role == Role::kLeader),
       follower_mode_(cfg.team.follower_mode),
       altitude_m_(cfg.team.altitude_m),
-      plan_(planar_plan(cfg), cfg.leader_ids(), leader_reference(cfg, cfg.leader_ids())) {
+      plan_(planar_plan(cfg), cfg.leader_ids(), leader_reference(cfg)) {
   const AgentSpec& me = find_agent(id, cfg);
   r0_ = me.position_m;
   const std::vector<int>& lids = plan_.leader_ids();

@@ -21,7 +21,7 @@ void BM_MonitorSample(benchmark::State& state) {
   const monitor::Evaluator ev(cfg);
   monitor::Judge judge(ev);
   const double T = ev.plan_duration_s();
-  const double rate_hz = cfg.control.mocap_rate_hz;  // the monitor judges at the state rate
+  const double rate_hz = cfg.sim.mocap.rate_hz;  // the monitor judges at the state rate
   std::uint64_t k = 0;
   for (auto _ : state) {
     const double tau = std::fmod(static_cast<double>(k) / rate_hz, T);

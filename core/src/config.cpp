@@ -195,6 +195,10 @@ bool single_vehicle(const std::vector<AgentSpec>& agents) {
   return agents.size() == 1 && agents[0].role == Role::kLeader;
 }
 
+// Parsing has checked ids, roles and neighbour lists; Formation checks the
+// geometry. What stays here is what the flight needs beyond a Formation: every
+// follower driven by the leaders, no two agents in one place, every follower
+// inside the leading simplex and inside its in-neighbours' simplex.
 void validate_formation(int dim, const std::vector<AgentSpec>& agents, const AgentNodes& where,
                         const yaml::Node& list) {
   std::vector<int> leaders;
@@ -204,11 +208,6 @@ void validate_formation(int dim, const std::vector<AgentSpec>& agents, const Age
     if (agents[i].role == Role::kLeader) leaders.push_back(agents[i].id);
   }
   if (single_vehicle(agents)) return;
-  if (static_cast<int>(leaders.size()) != dim + 1)
-    list.fail("a " + std::to_string(dim) + "-D team needs exactly " + std::to_string(dim + 1) +
-              " leaders, found " + std::to_string(leaders.size()) +
-              (leaders.empty() ? std::string() : " (" + join_ids(leaders) + ")") +
-              "; only a single-vehicle team (one leader, no followers) may have fewer");
 
   // Every follower must reach a leader through its in-neighbours; a group of
   // followers that only listen to each other makes I - W_b singular.
@@ -227,7 +226,7 @@ void validate_formation(int dim, const std::vector<AgentSpec>& agents, const Age
   std::vector<int> undriven;
   for (const auto& a : agents)
     if (!driven.count(a.id)) undriven.push_back(a.id);
-  if (!undriven.empty())
+  if (!undriven.empty() && static_cast<int>(leaders.size()) == dim + 1)
     where.neighbors[index[undriven.front()]]->fail(
         "followers " + join_ids(undriven) +
         " are not driven by the leaders: no chain of in-neighbours reaches a leader, so I - W_b is "
@@ -239,16 +238,33 @@ void validate_formation(int dim, const std::vector<AgentSpec>& agents, const Age
         where.position[j].fail("agent " + std::to_string(agents[j].id) +
                                " is at the same position as agent " + std::to_string(agents[i].id));
 
-  Eigen::MatrixXd P0(dim + 1, dim);
-  for (int k = 0; k <= dim; ++k) P0.row(k) = agents[index[leaders[k]]].position_m.transpose();
+  std::optional<Formation> formation;
   try {
-    (void)affine_from_leaders(P0, P0);
-  } catch (const std::invalid_argument&) {
-    list.fail("leaders " + join_ids(leaders) + " are degenerate (" +
-              (dim == 2 ? "collinear" : "coplanar") + "): they span no leading " +
-              simplex_name(dim));
+    formation.emplace(dim, agents);
+  } catch (const FormationError& e) {
+    switch (e.kind()) {
+      case FormationError::Kind::kLeaderCount:
+        list.fail("a " + std::to_string(dim) + "-D team needs exactly " + std::to_string(dim + 1) +
+                  " leaders, found " + std::to_string(leaders.size()) +
+                  (leaders.empty() ? std::string() : " (" + join_ids(leaders) + ")") +
+                  "; only a single-vehicle team (one leader, no followers) may have fewer");
+      case FormationError::Kind::kDegenerateLeaders:
+        list.fail("leaders " + join_ids(leaders) + " are degenerate (" +
+                  (dim == 2 ? "collinear" : "coplanar") + "): they span no leading " +
+                  simplex_name(dim));
+      case FormationError::Kind::kDegenerateNeighbours: {
+        const AgentSpec& f = agents[index.at(e.agent_id())];
+        where.neighbors[index.at(f.id)]->fail(
+            "in-neighbours " + join_ids(f.neighbors) + " of follower " + std::to_string(f.id) +
+            " are degenerate (" + (dim == 2 ? "collinear" : "coplanar") + "): they span no " +
+            simplex_name(dim));
+      }
+      default:
+        list.fail(e.what());
+    }
   }
 
+  const Eigen::MatrixXd& P0 = formation->leading_simplex_reference();
   for (std::size_t i = 0; i < agents.size(); ++i) {
     const auto& f = agents[i];
     if (f.role != Role::kFollower) continue;
@@ -257,30 +273,13 @@ void validate_formation(int dim, const std::vector<AgentSpec>& agents, const Age
       where.position[i].fail("follower " + std::to_string(f.id) + " at " + fmt_vec(f.position_m) +
                              " is not inside the leading " + simplex_name(dim) + " of leaders " +
                              join_ids(leaders) + " (signed distance " + fmt(d) + " m)");
-    Eigen::MatrixXd N(dim + 1, dim);
-    for (int k = 0; k <= dim; ++k) N.row(k) = agents[index[f.neighbors[k]]].position_m.transpose();
-    Eigen::VectorXd w;
-    try {
-      w = barycentric_weights(N, f.position_m);
-    } catch (const std::invalid_argument&) {
-      where.neighbors[i]->fail("in-neighbours " + join_ids(f.neighbors) + " of follower " +
-                               std::to_string(f.id) + " are degenerate (" +
-                               (dim == 2 ? "collinear" : "coplanar") + "): they span no " +
-                               simplex_name(dim));
-    }
-    for (int k = 0; k <= dim; ++k)
-      if (w[k] < -kWeightTolerance)
+    const std::map<int, double>& w = formation->weights().at(f.id);
+    for (int j : f.neighbors)
+      if (w.at(j) < -kWeightTolerance)
         where.position[i].fail("follower " + std::to_string(f.id) + " is outside the " +
                                simplex_name(dim) + " of its in-neighbours " +
                                join_ids(f.neighbors) + ": weight w_" + std::to_string(f.id) + "," +
-                               std::to_string(f.neighbors[k]) + " = " + fmt(w[k]) + " < 0");
-  }
-
-  // The checks above make this succeed; it stays as the final authority.
-  try {
-    (void)Formation(dim, agents);
-  } catch (const std::invalid_argument& e) {
-    list.fail(e.what());
+                               std::to_string(j) + " = " + fmt(w.at(j)) + " < 0");
   }
 }
 
@@ -307,24 +306,20 @@ Eigen::Matrix2d transform_matrix(const yaml::Node& wp) {
   return R * H * S;
 }
 
-PlanSpec parse_plan(const yaml::Node& n, const TeamSpec& team,
-                    const std::vector<AgentSpec>& agents) {
+// cfg: the team and agents, parsed and checked.
+PlanSpec parse_plan(const yaml::Node& n, const TeamConfig& cfg) {
   n.allow_keys({"segment_duration", "v_max", "waypoints"});
   PlanSpec p;
   if (auto d = n.optional("segment_duration")) p.segment_duration_s = positive(*d, "s");
   if (auto v = n.optional("v_max")) p.v_max_m_s = non_negative(*v, "m/s");
 
-  const int dim = team.dimension;
-  const bool single = single_vehicle(agents);
-  std::vector<int> leaders;
+  const int dim = cfg.team.dimension;
+  const bool single = cfg.single_vehicle();
+  const std::vector<int> leaders = cfg.leader_ids();
+  const Eigen::MatrixXd P0 = cfg.leader_reference();
   std::map<int, Eigen::VectorXd> ref;
-  for (const auto& a : agents)
-    if (a.role == Role::kLeader) {
-      leaders.push_back(a.id);
-      ref[a.id] = a.position_m;
-    }
-  Eigen::MatrixXd P0(leaders.size(), dim);
-  for (std::size_t k = 0; k < leaders.size(); ++k) P0.row(k) = ref[leaders[k]].transpose();
+  for (std::size_t k = 0; k < leaders.size(); ++k)
+    ref[leaders[k]] = P0.row(static_cast<Eigen::Index>(k)).transpose();
   const Eigen::VectorXd centroid = P0.colwise().mean().transpose();
 
   const yaml::Node list = n["waypoints"];
@@ -474,6 +469,19 @@ std::vector<int> TeamConfig::follower_ids() const {
   return ids;
 }
 
+Eigen::MatrixXd TeamConfig::leader_reference() const {
+  const std::vector<int> ids = leader_ids();
+  Eigen::MatrixXd P0(static_cast<Eigen::Index>(ids.size()), team.dimension);
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    const Eigen::VectorXd& p = agent(ids[k]).position_m;
+    if (p.size() != team.dimension)
+      throw std::invalid_argument("agent " + std::to_string(ids[k]) +
+                                  ": position has the wrong size");
+    P0.row(static_cast<Eigen::Index>(k)) = p.transpose();
+  }
+  return P0;
+}
+
 bool TeamConfig::single_vehicle() const { return continuum::single_vehicle(agents); }
 
 std::string canonical_yaml(const yaml::Node& root) {
@@ -497,14 +505,6 @@ std::string fingerprint_hex(std::uint64_t fingerprint) {
   return buf;
 }
 
-double state_deadline_s(const TeamConfig& cfg) {
-  return deadline_s(cfg.faults, cfg.control.mocap_rate_hz);
-}
-
-double control_deadline_s(const TeamConfig& cfg, bool realtime) {
-  return realtime ? deadline_s(cfg.faults, cfg.sim.control_rate_hz) : 0.0;
-}
-
 TeamConfig parse_team_config(const yaml::Node& root) {
   root.expect_map();
   reject_duplicate_keys(root);
@@ -516,7 +516,7 @@ TeamConfig parse_team_config(const yaml::Node& root) {
   const yaml::Node agents = root["agents"];
   cfg.agents = parse_agents(agents, cfg.team.dimension, where);
   validate_formation(cfg.team.dimension, cfg.agents, where, agents);
-  cfg.plan = parse_plan(root["plan"], cfg.team, cfg.agents);
+  cfg.plan = parse_plan(root["plan"], cfg);
   // An empty section (`simulation:`) means "all defaults", like an absent one.
   if (auto s = root.optional("simulation"); s && !s->raw().IsNull())
     cfg.sim = parse_simulation_params(*s);

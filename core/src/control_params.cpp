@@ -92,7 +92,7 @@ ControlParams parse_control_params(const yaml::Node& section) {
   ControlParams p;
   // An empty `control:` is YAML null: every default applies.
   if (section.raw().IsNull()) return p;
-  section.allow_keys({"estimator", "mocap_rate", "mocap_reset", "estimator_time_constant",
+  section.allow_keys({"estimator", "mocap_reset", "estimator_time_constant",
                       "estimator_bias_time_constant", "neighbor_timeout", "local_plan_acceleration",
                       "land_delay", "auto_land", "takeoff_speed", "land_speed", "failsafe_descent",
                       "hold_tolerance", "land_detect", "position", "velocity", "attitude", "rate"});
@@ -106,7 +106,6 @@ ControlParams parse_control_params(const yaml::Node& section) {
       e->fail("unknown estimator '" + s + "' (allowed: derivative_filter, latency_compensated)");
     }
   }
-  read(section, "mocap_rate", p.mocap_rate_hz, Bound::kPositive);
   read(section, "mocap_reset", p.mocap_reset_s, Bound::kPositive);
   read(section, "estimator_time_constant", p.estimator_time_constant_s, Bound::kPositive);
   read(section, "estimator_bias_time_constant", p.estimator_bias_time_constant_s, Bound::kPositive);

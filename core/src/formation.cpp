@@ -104,36 +104,40 @@ Eigen::VectorXd barycentric_weights(const Eigen::MatrixXd& neighbours0, const Ei
 Formation::Formation(const TeamConfig& cfg) : Formation(cfg.team.dimension, cfg.agents) {}
 
 Formation::Formation(int dimension, const std::vector<AgentSpec>& agents) : n_(dimension) {
-  if (n_ < 1) throw std::invalid_argument("formation: dimension must be >= 1");
+  using Kind = FormationError::Kind;
+  if (n_ < 1) throw FormationError(Kind::kInput, "formation: dimension must be >= 1");
   std::map<int, const AgentSpec*> by_id;
   for (const auto& a : agents) {
     if (!by_id.emplace(a.id, &a).second)
-      throw std::invalid_argument("formation: duplicate agent id " + std::to_string(a.id));
+      throw FormationError(Kind::kInput, "formation: duplicate agent id " + std::to_string(a.id));
     if (a.position_m.size() != n_)
-      throw std::invalid_argument("formation: agent " + std::to_string(a.id) + " has a " +
-                                  std::to_string(a.position_m.size()) +
-                                  "-D position, team dimension is " + std::to_string(n_));
+      throw FormationError(Kind::kInput, "formation: agent " + std::to_string(a.id) + " has a " +
+                                             std::to_string(a.position_m.size()) +
+                                             "-D position, team dimension is " +
+                                             std::to_string(n_));
     if (!a.position_m.allFinite())
-      throw std::invalid_argument("formation: agent " + std::to_string(a.id) +
-                                  " position is not finite");
+      throw FormationError(Kind::kInput,
+                           "formation: agent " + std::to_string(a.id) + " position is not finite");
     ref_[a.id] = a.position_m;
     order_.push_back(a.id);
     (a.role == Role::kLeader ? leaders_ : followers_).push_back(a.id);
   }
   if (static_cast<int>(leaders_.size()) != n_ + 1)
-    throw std::invalid_argument("formation: a " + std::to_string(n_) + "-D team needs " +
-                                std::to_string(n_ + 1) + " leaders, got " +
-                                std::to_string(leaders_.size()));
+    throw FormationError(Kind::kLeaderCount, "formation: a " + std::to_string(n_) +
+                                                 "-D team needs " + std::to_string(n_ + 1) +
+                                                 " leaders, got " +
+                                                 std::to_string(leaders_.size()));
   P0_.resize(n_ + 1, n_);
   for (int i = 0; i <= n_; ++i) {
     const AgentSpec& L = *by_id.at(leaders_[i]);
     if (!L.neighbors.empty())
-      throw std::invalid_argument("formation: leader " + std::to_string(L.id) +
-                                  " must not list neighbours");
+      throw FormationError(
+          Kind::kInput, "formation: leader " + std::to_string(L.id) + " must not list neighbours");
     P0_.row(i) = L.position_m.transpose();
   }
   if (normalise(P0_).rcond < kDegenerateRcond)
-    throw std::invalid_argument("formation: leaders are affinely dependent (degenerate simplex)");
+    throw FormationError(Kind::kDegenerateLeaders,
+                         "formation: leaders are affinely dependent (degenerate simplex)");
 
   std::map<int, int> lidx, fidx;
   for (std::size_t i = 0; i < leaders_.size(); ++i) lidx[leaders_[i]] = static_cast<int>(i);
@@ -145,17 +149,19 @@ Formation::Formation(int dimension, const std::vector<AgentSpec>& agents) : n_(d
     const AgentSpec& a = *by_id.at(followers_[f]);
     const std::string who = "formation: follower " + std::to_string(a.id);
     if (static_cast<int>(a.neighbors.size()) != n_ + 1)
-      throw std::invalid_argument(who + " needs " + std::to_string(n_ + 1) +
-                                  " in-neighbours, has " + std::to_string(a.neighbors.size()));
+      throw FormationError(Kind::kInput, who + " needs " + std::to_string(n_ + 1) +
+                                             " in-neighbours, has " +
+                                             std::to_string(a.neighbors.size()));
     std::set<int> seen;
     Eigen::MatrixXd N0(n_ + 1, n_);
     for (int j = 0; j <= n_; ++j) {
       const int nb = a.neighbors[j];
-      if (nb == a.id) throw std::invalid_argument(who + " lists itself as a neighbour");
+      if (nb == a.id) throw FormationError(Kind::kInput, who + " lists itself as a neighbour");
       if (!seen.insert(nb).second)
-        throw std::invalid_argument(who + " lists neighbour " + std::to_string(nb) + " twice");
+        throw FormationError(Kind::kInput,
+                             who + " lists neighbour " + std::to_string(nb) + " twice");
       if (!by_id.count(nb))
-        throw std::invalid_argument(who + ": unknown neighbour " + std::to_string(nb));
+        throw FormationError(Kind::kInput, who + ": unknown neighbour " + std::to_string(nb));
       N0.row(j) = ref_.at(nb).transpose();
     }
     Eigen::VectorXd w;
@@ -166,7 +172,7 @@ Formation::Formation(int dimension, const std::vector<AgentSpec>& agents) : n_(d
       os << who << ": in-neighbours";
       for (int nb : a.neighbors) os << " " << nb << fmt(ref_.at(nb));
       os << " are affinely dependent (degenerate simplex)";
-      throw std::invalid_argument(os.str());
+      throw FormationError(Kind::kDegenerateNeighbours, os.str(), a.id);
     }
     for (int j = 0; j <= n_; ++j) {
       const int nb = a.neighbors[j];
@@ -182,7 +188,8 @@ Formation::Formation(int dimension, const std::vector<AgentSpec>& agents) : n_(d
     const Eigen::JacobiSVD<Eigen::MatrixXd> svd(IW);
     const auto& sv = svd.singularValues();
     if (!(sv(F - 1) > kDegenerateRcond * sv(0)))
-      throw std::invalid_argument(
+      throw FormationError(
+          Kind::kSingular,
           "formation: I - W_b is singular: the followers' weights do not determine their "
           "positions from the leaders'");
     gain_ = IW.fullPivLu().solve(Wa_);

@@ -10,10 +10,7 @@ std::map<int, Vec3> start_positions(const TeamConfig& cfg) {
   const std::vector<int> leaders = cfg.leader_ids();
   if (cfg.follower_ids().empty()) {
     // Leaders only (e.g. the single-vehicle characterisation): no Formation needed.
-    Eigen::MatrixXd P0(static_cast<Eigen::Index>(leaders.size()), cfg.team.dimension);
-    for (std::size_t i = 0; i < leaders.size(); ++i)
-      P0.row(static_cast<Eigen::Index>(i)) = cfg.agent(leaders[i]).position_m.transpose();
-    const PlanTrajectory plan(cfg.plan, leaders, P0);
+    const PlanTrajectory plan(cfg.plan, leaders, cfg.leader_reference());
     const Eigen::MatrixXd p = plan.leader_positions(0.0);
     for (std::size_t i = 0; i < leaders.size(); ++i) {
       const auto r = static_cast<Eigen::Index>(i);
@@ -31,6 +28,10 @@ std::map<int, Vec3> start_positions(const TeamConfig& cfg) {
   for (const auto& [id, r] : formation.global_desired(plan.affine(0.0)))
     if (!formation.is_leader(id)) out[id] = Vec3(r(0), r(1), 0.0);
   return out;
+}
+
+double takeoff_climb_s(const TeamConfig& cfg) {
+  return Quintic::duration_for_peak_speed(cfg.team.altitude_m, cfg.control.takeoff_speed_m_s);
 }
 
 }  // namespace continuum

@@ -59,6 +59,10 @@ Eigen::VectorXd Quintic::acceleration(double t) const {
 double Quintic::length() const { return (pf - p0).norm(); }
 double Quintic::peak_speed() const { return 15.0 / 8.0 * length() / T; }
 
+double Quintic::duration_for_peak_speed(double length_m, double peak_speed_m_s) {
+  return 15.0 / 8.0 * length_m / peak_speed_m_s;
+}
+
 // --------------------------------------------------------- PlanTrajectory
 
 PlanTrajectory::PlanTrajectory(const PlanSpec& plan, const Formation& formation)
@@ -118,7 +122,7 @@ PlanTrajectory::PlanTrajectory(const PlanSpec& plan, std::vector<int> leader_ids
   depart_.push_back(t);
   for (std::size_t k = 1; k < given.size(); ++k) {
     const PlanWaypoint& wp = plan.waypoints[k];
-    const double T = wp.duration_s > 0.0 ? wp.duration_s : plan.segment_duration_s;
+    const double T = plan.segment_time_s(k);
     if (!(T > 0.0) || !std::isfinite(T))
       throw std::invalid_argument("plan: waypoint " + std::to_string(k) +
                                   ": segment duration must be positive and finite");

@@ -1,6 +1,7 @@
 #include "monitor_node.hpp"
 
 #include "continuum/dds/convert.hpp"
+#include "continuum/dds/deadlines.hpp"
 #include "continuum/dds/topics.hpp"
 
 namespace continuum::monitor {
@@ -12,7 +13,7 @@ MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe
     : confirm_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
           std::chrono::duration<double>(confirm_loss_s(cfg.faults, true)))),
       participant_(domain, "continuum-monitor") {
-  const double state_deadline = state_deadline_s(cfg);
+  const double state_deadline = cdds::state_deadline_s(cfg);
   // One reader per agent topic: per-vehicle topics are the design (topics.hpp).
   for (int id : ids) {
     const std::size_t index = states_.size();

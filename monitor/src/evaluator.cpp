@@ -54,7 +54,7 @@ Evaluator::Evaluator(const TeamConfig& cfg) : cfg_(cfg), dim_(cfg.team.dimension
     const auto& wp = cfg_.plan.waypoints[k];
     const int w = static_cast<int>(k);
     if (k > 0) {
-      const double T = wp.duration_s > 0.0 ? wp.duration_s : cfg_.plan.segment_duration_s;
+      const double T = cfg_.plan.segment_time_s(k);
       phases_.push_back({PlanPhase::Kind::kMotion, w - 1, w, arrive[k] - T, arrive[k]});
     }
     if (wp.hold_s > 0.0)

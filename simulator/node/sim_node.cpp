@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "continuum/dds/convert.hpp"
+#include "continuum/dds/deadlines.hpp"
 #include "continuum/dds/topics.hpp"
 #include "continuum/schedule.hpp"
 #include "continuum/team.hpp"
@@ -39,8 +40,8 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
   vehicles_.reserve(cfg.agents.size());
   // Every periodic stream carries a DEADLINE sized to its rate, the same on
   // both ends so that they match (the 400 Hz ones in real time only).
-  const double control_deadline = control_deadline_s(cfg, opt.realtime);
-  const double state_deadline = state_deadline_s(cfg);
+  const double control_deadline = dds::control_deadline_s(cfg, opt.realtime);
+  const double state_deadline = dds::state_deadline_s(cfg);
   alive_ = std::make_unique<dds::AliveToken>(participant_, dds::topics::sim_alive(),
                                              cfg.faults.liveliness_lease_s);
   for (std::size_t i = 0; i < cfg.agents.size(); ++i) {
@@ -122,7 +123,7 @@ void SimNode::on_command_deadline(std::size_t index) {
     std::fprintf(stderr,
                  "continuum-sim: agent %d: no motor command within its %.4f s DEADLINE at t = "
                  "%.3f s: holding its last command\n",
-                 v.id, control_deadline_s(cfg_, true), world_time_s_.load());
+                 v.id, dds::control_deadline_s(cfg_, true), world_time_s_.load());
 }
 
 void SimNode::check_silent() {
@@ -257,7 +258,7 @@ bool SimNode::run(const std::atomic<bool>& stop) {
   }
   started_.store(true);
   const double rate = cfg_.sim.control_rate_hz;
-  const double state_rate = cfg_.control.mocap_rate_hz;  // states go out at the mocap rate
+  const double state_rate = cfg_.sim.mocap.rate_hz;  // states go out at the mocap rate
   const auto period = std::chrono::duration<double>(1.0 / rate);
   const auto wall0 = Clock::now();
   bool ok = true;

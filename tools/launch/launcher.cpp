@@ -21,6 +21,8 @@
 #include <sstream>
 #include <thread>
 
+#include "continuum/team.hpp"
+
 namespace continuum::launch {
 
 namespace fs = std::filesystem;
@@ -118,10 +120,6 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
   return o;
 }
 
-double takeoff_climb_s(const TeamConfig& cfg) {
-  return 15.0 / 8.0 * cfg.team.altitude_m / cfg.control.takeoff_speed_m_s;
-}
-
 double default_start_at_s(const TeamConfig& cfg, double takeoff_at_s) {
   return takeoff_at_s + takeoff_climb_s(cfg) + kTakeoffSettle_s;
 }
@@ -130,7 +128,7 @@ double flight_sim_time_limit_s(const Options& opt, const TeamConfig& cfg) {
   double plan_s = 0.0;
   for (std::size_t i = 0; i < cfg.plan.waypoints.size(); ++i) {
     const PlanWaypoint& w = cfg.plan.waypoints[i];
-    if (i > 0) plan_s += w.duration_s > 0.0 ? w.duration_s : cfg.plan.segment_duration_s;
+    if (i > 0) plan_s += cfg.plan.segment_time_s(i);
     plan_s += w.hold_s;
   }
   const double land_s = cfg.control.land_delay_s + cfg.team.altitude_m / cfg.control.land_speed_m_s;

@@ -54,11 +54,6 @@ struct Options {
 /// (the message is printed to stderr).
 std::optional<Options> parse_options(int argc, const char* const* argv, int& exit_code);
 
-/// Seconds the take-off profile lasts. The flight stack climbs team.altitude
-/// with a rest-to-rest quintic whose peak rate is control.takeoff_speed, and a
-/// quintic peaks at 15/8 of its mean rate (Quintic::peak_speed), so
-/// T = 15/8 * altitude / takeoff_speed.
-double takeoff_climb_s(const TeamConfig& cfg);
 /// Margin after the climb for every vehicle to come within control.hold_tolerance
 /// of its hold point before the plan starts (the plan starts at rest, so a later
 /// start costs only time; one that comes too early eats into waypoint 0's rest).

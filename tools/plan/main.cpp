@@ -53,10 +53,7 @@ Report analyse(const TeamConfig& cfg) {
   Report r;
   r.cfg = &cfg;
   const std::vector<int> leaders = cfg.leader_ids();
-  Eigen::MatrixXd P0(leaders.size(), cfg.team.dimension);
-  for (std::size_t k = 0; k < leaders.size(); ++k)
-    P0.row(static_cast<Eigen::Index>(k)) = cfg.agent(leaders[k]).position_m.transpose();
-  const continuum::PlanTrajectory plan(cfg.plan, leaders, P0);
+  const continuum::PlanTrajectory plan(cfg.plan, leaders, cfg.leader_reference());
   r.duration_s = plan.duration_s();
   r.waypoint_times_s = plan.waypoint_times();
   const auto& ends = plan.segment_end_positions();

@@ -54,6 +54,14 @@ struct PlanSpec {
   /// the quintic's speed at mid-segment is v_max along the waypoint direction.
   std::optional<double> v_max_m_s;
   std::vector<PlanWaypoint> waypoints;  ///< first one is where the flight starts
+
+  /// Seconds of the segment that ends at waypoint k >= 1: its duration_s, or
+  /// segment_duration_s when that is 0 (a plan built in code; the parser fills
+  /// every duration).
+  double segment_time_s(std::size_t k) const {
+    const double d = waypoints.at(k).duration_s;
+    return d > 0.0 ? d : segment_duration_s;
+  }
 };
 
 struct TeamConfig {
@@ -70,6 +78,10 @@ struct TeamConfig {
   const AgentSpec& agent(int id) const;  ///< throws std::out_of_range
   std::vector<int> leader_ids() const;   ///< in file order
   std::vector<int> follower_ids() const;
+  /// P0: the leaders' reference positions, one row per leader in leader_ids()
+  /// order (leaders x team.dimension, m). Throws std::invalid_argument if a
+  /// position has the wrong size.
+  Eigen::MatrixXd leader_reference() const;
   /// One leader and no other agent: the single-vehicle characterisation team,
   /// to which the formation checks (weights, Theorem 1) do not apply.
   bool single_vehicle() const;
@@ -87,15 +99,5 @@ std::string canonical_yaml(const yaml::Node& root);
 std::uint64_t fnv1a64(std::string_view bytes);
 /// A fingerprint as the tools print it: 0x and 16 hex digits.
 std::string fingerprint_hex(std::uint64_t fingerprint);
-
-/// DEADLINE (s, wall clock) of the states and the ground truth, both at
-/// control.mocap_rate (faults.deadline_periods of them). Every writer and
-/// reader of those streams takes it from here, so that they match.
-double state_deadline_s(const TeamConfig& cfg);
-/// DEADLINE (s) of the sensor frames and motor commands, at
-/// simulation.control_rate: with --realtime only, 0 (none) in lockstep, where
-/// a miss could only be counted and the per-sample deadline timers cost 17-22 %
-/// of the single-vehicle speed (docs/topics.md).
-double control_deadline_s(const TeamConfig& cfg, bool realtime);
 
 }  // namespace continuum

@@ -68,11 +68,6 @@ struct RateGains {
 
 struct ControlParams {
   EstimatorKind estimator = EstimatorKind::kDerivativeFilter;  ///< key estimator
-  /// key mocap_rate (Hz): the mocap rate the vehicle is configured for; the
-  /// derivative filter's period T = 1 / mocap_rate. Normally equal to
-  /// simulation.mocap.rate_hz (the filter's sample grid tolerates a mismatch:
-  /// faster samples are skipped, slower ones interpolated).
-  double mocap_rate_hz = 60.0;
   /// key mocap_reset (s): a mocap gap longer than this restarts the
   /// derivative filter instead of bridging it, and the fix counts as lost
   /// (failsafe descends open loop, the land detector waits).

@@ -49,7 +49,7 @@ struct FaultParams {
   /// under load, and a false loss stops a vehicle.
   double liveliness_lease_s = 0.5;
   /// key deadline_periods: DEADLINE (wall clock) of every periodic stream, in
-  /// periods of its rate: states and ground truth at control.mocap_rate (15 ->
+  /// periods of its rate: states and ground truth at simulation.mocap.rate_hz (15 ->
   /// 250 ms at 60 Hz) in both modes; sensor frames and motor commands at
   /// simulation.control_rate (15 -> 37.5 ms at 400 Hz) with --realtime only.
   /// Offered by the writers and requested by the readers. With --realtime a

@@ -5,6 +5,8 @@
 
 #include <Eigen/Core>
 #include <map>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "continuum/config.hpp"
@@ -41,6 +43,27 @@ Eigen::VectorXd barycentric_weights(const Eigen::MatrixXd& neighbours0, const Ei
 /// amplify position noise a millionfold.
 inline constexpr double kDegenerateRcond = 1e-6;
 
+/// What the Formation constructor rejects, so that a caller holding the input's
+/// source (the config parser) can point at the offending entry.
+class FormationError : public std::invalid_argument {
+ public:
+  enum class Kind {
+    kInput,                 ///< ids, sizes, roles or neighbour lists are malformed
+    kLeaderCount,           ///< not exactly dimension+1 leaders
+    kDegenerateLeaders,     ///< the leaders span no simplex
+    kDegenerateNeighbours,  ///< agent_id()'s in-neighbours span no simplex
+    kSingular,              ///< I - W_b is singular
+  };
+  FormationError(Kind kind, const std::string& what, int agent_id = 0)
+      : std::invalid_argument(what), kind_(kind), agent_id_(agent_id) {}
+  Kind kind() const { return kind_; }
+  int agent_id() const { return agent_id_; }  ///< the follower concerned, 0 if none
+
+ private:
+  Kind kind_;
+  int agent_id_;
+};
+
 /// A team: n+1 leaders that define the transformation and followers that
 /// acquire it from n+1 in-neighbours each. Immutable once built; the
 /// constructor validates everything, so every method can be called safely.
@@ -49,7 +72,7 @@ class Formation {
   /// Uses team.dimension and agents (ids, roles, reference positions, neighbours).
   explicit Formation(const TeamConfig& cfg);
   /// Same, without a full TeamConfig (tests build random teams this way).
-  /// Throws std::invalid_argument naming the agent if: dimension < 1; ids are
+  /// Throws FormationError (a std::invalid_argument) naming the agent if: dimension < 1; ids are
   /// not unique; a position has the wrong size; there are not exactly
   /// dimension+1 leaders; the leaders are degenerate; a leader lists
   /// neighbours; a follower does not have dimension+1 distinct in-neighbours

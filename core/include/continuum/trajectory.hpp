@@ -42,6 +42,8 @@ struct Quintic {
   Eigen::VectorXd acceleration(double t) const;  ///< m/s^2
   double length() const;                         ///< |pf - p0| (m)
   double peak_speed() const;                     ///< 15/8 L / T, reached at T/2 (m/s)
+  /// The duration T (s) whose quintic over length_m peaks at peak_speed_m_s.
+  static double duration_for_peak_speed(double length_m, double peak_speed_m_s);
 };
 
 /// The leaders' flight from a PlanSpec. Timeline (t = 0 at the first waypoint):
