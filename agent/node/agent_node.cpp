@@ -13,17 +13,27 @@ namespace continuum::agent {
 
 namespace {
 using Clock = std::chrono::steady_clock;
+
+double wall_s(Clock::time_point t) {
+  return std::chrono::duration<double>(t.time_since_epoch()).count();
 }
+}  // namespace
 
 AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cfg,
                      const AgentNodeOptions& opt)
-    : id_(id), cfg_(cfg), opt_(opt), stack_(id, cfg), participant_(participant) {
+    : id_(id),
+      cfg_(cfg),
+      opt_(opt),
+      stack_(id, cfg),
+      participant_(participant),
+      limits_(health_limits(cfg.faults, opt.time_mode)),
+      sim_health_(limits_) {
   for (const AgentSpec& a : cfg.agents) team_ids_.insert(a.id);
   const double lease_s = cfg.faults.liveliness_lease_s;
   // Every periodic stream carries a DEADLINE (wall clock) sized to its rate,
   // the same on both ends so that they match (docs/topics.md); the 400 Hz
   // sensor and command streams only in real time, as the simulator's.
-  const double control_deadline = dds::control_deadline_s(cfg, !opt.lockstep);
+  const double control_deadline = dds::control_deadline_s(cfg, opt.time_mode);
   const double state_deadline = dds::state_deadline_s(cfg);
   // The simulator and teammates learn that this process died within one lease.
   alive_ = std::make_unique<dds::AliveToken>(participant_, dds::topics::alive(id), lease_s);
@@ -38,9 +48,9 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
           std::lock_guard<std::mutex> lock(mutex_);
           if (alive) {
             dead_neighbors_.erase(j);
-            token_lost_at_.erase(j);
+            tokens_.erase(j);
           } else {
-            token_lost_at_.emplace(j, Clock::now());
+            tokens_.try_emplace(j, limits_.confirm_s).first->second.lost(wall_s(Clock::now()));
             std::fprintf(stderr, "continuum-agent %d: agent %d: liveliness lost (%.3f s lease)\n",
                          id_, j, cfg_.faults.liveliness_lease_s);
           }
@@ -109,12 +119,15 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
                    std::lock_guard<std::mutex> lock(mutex_);
                    if (flying()) ++sensor_deadlines_missed_;
                  }});
-  sim_alive_ = std::make_unique<dds::AliveWatch>(
-      participant_, dds::topics::sim_alive(), lease_s, [this](bool alive) {
-        std::lock_guard<std::mutex> lock(mutex_);
-        sim_lost_at_ = alive ? std::nullopt : std::optional(Clock::now());
-        cv_.notify_all();
-      });
+  sim_alive_ = std::make_unique<dds::AliveWatch>(participant_, dds::topics::sim_alive(), lease_s,
+                                                 [this](bool alive) {
+                                                   std::lock_guard<std::mutex> lock(mutex_);
+                                                   if (alive)
+                                                     sim_health_.token_regained();
+                                                   else
+                                                     sim_health_.token_lost(wall_s(Clock::now()));
+                                                   cv_.notify_all();
+                                                 });
 }
 
 bool AgentNode::flying() const { return took_off_ && !done_.load() && !sim_lost_.load(); }
@@ -129,7 +142,7 @@ void AgentNode::on_state_deadline(int j) {
   // now; the next step stops using it (and a leader is lost). In lockstep
   // wall time is not simulated time: the miss is counted only, and the flight
   // depends on simulated time alone (repeatable runs).
-  if (!opt_.lockstep) silent_.insert(j);
+  if (deadline_means_silent(opt_.time_mode)) silent_.insert(j);
 }
 
 AgentNode::~AgentNode() {
@@ -225,7 +238,7 @@ void AgentNode::on_neighbor_sample(int j, const msg::AgentState& s) {
   if (cfg_.agent(j).role == Role::kLeader)
     leader_stamp_[j] = std::max(leader_stamp_[j], sample.stamp_s);
   dead_neighbors_.erase(j);
-  token_lost_at_.erase(j);
+  tokens_.erase(j);
   silent_.erase(j);
   // Received, so the lockstep wait for this tick is over either way; the
   // impaired link then decides whether the stack ever sees it.
@@ -245,16 +258,15 @@ void AgentNode::on_neighbor_sample(int j, const msg::AgentState& s) {
 
 void AgentNode::feed_neighbors(std::uint64_t up_to_tick, double now_s,
                                std::unique_lock<std::mutex>& lock) {
-  if (opt_.lockstep && !pending_.empty()) {
+  if (lockstep() && !pending_.empty()) {
     // Deterministic lockstep: every in-neighbour's state of the last state tick
     // before this one must be in before the setpoint is formed.
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(opt_.neighbor_wait_s));
-    const auto confirm = std::chrono::duration<double>(confirm_loss_s(cfg_.faults, true));
     auto have_all = [&] {
       // A teammate whose token has stayed lost that long is dead, not stalled.
-      for (const auto& [j, at] : token_lost_at_)
-        if (Clock::now() - at >= confirm) dead_neighbors_.insert(j);
+      for (const auto& [j, token] : tokens_)
+        if (token.dead(wall_s(Clock::now()))) dead_neighbors_.insert(j);
       for (const auto& [j, q] : pending_) {
         // A teammate that died sends nothing more: waiting for it would only
         // slow the team; its state goes stale and the stack falls back.
@@ -286,7 +298,7 @@ void AgentNode::feed_neighbors(std::uint64_t up_to_tick, double now_s,
     std::deque<double>& release = release_[j];
     // In arrival order, as a serial radio link delivers: a delayed sample
     // holds back the ones behind it.
-    while (!q.empty() && (!opt_.lockstep || q.front().first <= up_to_tick)) {
+    while (!q.empty() && (!lockstep() || q.front().first <= up_to_tick)) {
       const NeighborState& n = q.front().second;
       StateSample time_only;
       time_only.id = j;
@@ -314,7 +326,7 @@ void AgentNode::step(const msg::SensorFrame& f) {
     std::unique_lock<std::mutex> lock(mutex_);
     // Lockstep determinism: the command's effect must not depend on which tick
     // it happened to arrive in, so no tick is answered before it is here.
-    while (opt_.lockstep && !mission_cmd_ && !stop_->load())
+    while (lockstep() && !mission_cmd_ && !stop_->load())
       cv_.wait_for(lock, std::chrono::milliseconds(50));
     if (mission_cmd_ && !mismatch_) {
       const msg::MissionCommand& m = *mission_cmd_;
@@ -337,7 +349,7 @@ void AgentNode::step(const msg::SensorFrame& f) {
     if (took_off_ && !lost_leader_ && stack_.mode() != FlightMode::kLanded)
       for (const auto& [l, stamp] : leader_stamp_) {
         const bool by_deadline = silent_.count(l) > 0;
-        if (by_deadline || t - stamp > cfg_.control.neighbor_timeout_s) {
+        if (leader_lost(by_deadline, t, stamp, cfg_.control.neighbor_timeout_s)) {
           lost_leader_ = l;
           stack_.abort_plan();
           std::fprintf(stderr,
@@ -452,7 +464,10 @@ void AgentNode::run(const std::atomic<bool>& stop) {
     running_ = true;
   }
   auto last_frame = Clock::now();
-  auto last_turn = last_frame;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    sim_health_.start(wall_s(last_frame));
+  }
   std::uint64_t seen = frames_seen_.load();
   while (!stop.load()) {
     msg::SensorFrame f;
@@ -461,33 +476,18 @@ void AgentNode::run(const std::atomic<bool>& stop) {
       if (mismatch_) break;
       // The simulator died: frames stopped before this vehicle's flight was
       // done (a live simulator sends a frame at least every 0.1 s, re-sending
-      // one that got no answer). Its token lost while still matched says so
-      // after one lease of silence; silence alone after four (a simulator
-      // alive but hung). This loop turns every 50 ms: a longer gap means this
-      // process stalled, which makes everything look silent, so the decision
-      // waits for a turn on time.
-      const auto now = Clock::now();
-      const auto lease = std::chrono::duration<double>(cfg_.faults.liveliness_lease_s);
-      const bool own_stall = now - last_turn > lease / 2;
-      last_turn = now;
-      if (frames_seen_.load() > 0 && !done_ && !own_stall) {
-        const auto silent = now - last_frame;
-        // In lockstep the token must stay lost a while, as in the simulator
-        // (confirm_loss_s): a simulator that only stalled is back by then.
-        const auto confirm =
-            std::chrono::duration<double>(confirm_loss_s(cfg_.faults, opt_.lockstep));
-        const bool token_gone = sim_lost_at_ && now - *sim_lost_at_ >= confirm;
-        const bool by_liveliness = token_gone && sensors_->matched() > 0 && silent > lease;
-        if (by_liveliness || silent > 4.0 * lease) {
-          sim_silent_s_ = std::chrono::duration<double>(silent).count();
-          sim_lost_ = true;
-          break;
-        }
+      // one that got no answer). This loop turns every 50 ms.
+      if (auto silent = sim_health_.turn(wall_s(Clock::now()), frames_seen_.load() > 0,
+                                         done_.load(), sensors_->matched() > 0)) {
+        sim_silent_s_ = *silent;
+        sim_lost_ = true;
+        break;
       }
       if (!cv_.wait_for(lock, std::chrono::milliseconds(50), [&] { return !frames_.empty(); })) {
         if (frames_seen_.load() != seen) {
           seen = frames_seen_.load();
           last_frame = Clock::now();
+          sim_health_.frame(wall_s(last_frame));
         }
         if (opt_.sim_silence_s > 0 &&
             Clock::now() - last_frame > std::chrono::duration<double>(opt_.sim_silence_s))
@@ -502,6 +502,10 @@ void AgentNode::run(const std::atomic<bool>& stop) {
     // the simulator went on sending frames.
     last_frame = Clock::now();
     seen = frames_seen_.load();
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      sim_health_.frame(wall_s(last_frame));
+    }
   }
   if (sim_lost_) {
     // Nothing ticks any more; on a real vehicle this is the onboard failsafe.

@@ -1,6 +1,18 @@
 // The DDS node around one vehicle's flight stack. It owns its readers and
 // writers but not the participant, so several vehicles can share one process
-// (one DomainParticipant per process).
+// (one DomainParticipant per process). Peer health is continuum::SimulatorHealth,
+// TokenHealth and leader_lost (peer_health.hpp); the node only feeds them.
+//
+// Topics (docs/topics.md), with their QoS preset (dds::Qos):
+//   writes continuum/agent/<id>/motor_command  kStream   (DEADLINE in real time)
+//          continuum/agent/<id>/state          kLossless (state DEADLINE)
+//          continuum/agent/<id>/alive          liveliness token (MANUAL_BY_TOPIC)
+//   reads  continuum/sim/vehicle/<id>/sensors  kStream   (DEADLINE in real time)
+//          continuum/mission                   kLatched
+//          continuum/agent/<j>/state           kLossless, in-neighbours j (local mode)
+//                                              and every other leader
+//          continuum/agent/<j>/alive           in-neighbours' tokens
+//          continuum/sim/alive                 the simulator's token
 #pragma once
 
 #include <atomic>
@@ -20,15 +32,18 @@
 #include "continuum/config.hpp"
 #include "continuum/dds/alive.hpp"
 #include "continuum/dds/dds.hpp"
+#include "continuum/peer_health.hpp"
 #include "continuum/sample_check.hpp"
 #include "continuumPubSubTypes.h"
 
 namespace continuum::agent {
 
 struct AgentNodeOptions {
-  bool lockstep = true;          ///< wait (bounded) for in-neighbour states of the previous tick
-  double neighbor_wait_s = 2.0;  ///< wall time to wait for them before flying on what is there
-  double sim_silence_s = 0.0;    ///< 0: never; else exit when no sensor frame came for this long
+  /// Lockstep: wait (bounded) for in-neighbour states of the previous tick.
+  TimeMode time_mode = TimeMode::kLockstep;
+  /// Wall time to wait for them before flying on what is there.
+  double neighbor_wait_s = kNeighborWait_s;
+  double sim_silence_s = 0.0;  ///< 0: never; else exit when no sensor frame came for this long
 };
 
 class AgentNode {
@@ -65,8 +80,6 @@ class AgentNode {
   /// run() returned because the simulator's liveliness was lost mid-run.
   bool sim_lost() const { return sim_lost_; }
   double sim_silent_s() const { return sim_silent_s_; }  ///< wall time without a frame then
-  /// The leader whose loss made this agent abort the plan, if any.
-  std::optional<int> lost_leader() const { return lost_leader_; }
   /// DEADLINEs missed while this vehicle flew: per teammate whose states it
   /// reads (in-neighbours, leaders), and of its own sensor frames.
   std::map<int, std::uint64_t> state_deadlines_missed() const;
@@ -84,6 +97,7 @@ class AgentNode {
   void take_sensors(const msg::SensorFrame& f);  ///< validated mocap, attitude, IMU
   void on_state_deadline(int j);                 ///< DDS thread: j's state is late
   bool flying() const;                           ///< under mutex_: taken off, not done
+  bool lockstep() const { return opt_.time_mode == TimeMode::kLockstep; }
 
   int id_;
   const TeamConfig& cfg_;
@@ -134,9 +148,9 @@ class AgentNode {
   std::map<int, double> leader_stamp_;  ///< under mutex_
   std::optional<int> lost_leader_;
   std::set<int> dead_neighbors_;  ///< under mutex_: in-neighbours taken for dead
-  /// Under mutex_: when an in-neighbour's token was reported lost (it is dead
-  /// once that lasts confirm_loss_s).
-  std::map<int, std::chrono::steady_clock::time_point> token_lost_at_;
+  HealthLimits limits_;
+  /// Under mutex_: in-neighbours' tokens reported lost (dead once confirmed).
+  std::map<int, TokenHealth> tokens_;
   std::vector<std::unique_ptr<dds::AliveWatch>> watches_;  ///< in-neighbours' liveliness
   std::unique_ptr<dds::AliveWatch> sim_alive_;
   /// Under mutex_: teammates whose state DEADLINE passed with --realtime and
@@ -146,7 +160,7 @@ class AgentNode {
   std::set<int> dropped_;
   std::map<int, std::uint64_t> state_deadlines_missed_;  ///< under mutex_, while flying
   std::uint64_t sensor_deadlines_missed_ = 0;            ///< under mutex_, while flying
-  std::optional<std::chrono::steady_clock::time_point> sim_lost_at_;  ///< under mutex_
+  SimulatorHealth sim_health_;                           ///< under mutex_
   std::atomic<bool> sim_lost_{false};
   double sim_silent_s_ = 0.0;
   ImuSample last_imu_{};

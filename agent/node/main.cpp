@@ -60,7 +60,6 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   int domain = 0;
   continuum::agent::AgentNodeOptions opt;
-  bool realtime = false;
   std::string dds_profile, matched_file;
   app.add_option("--id", id, "this vehicle's agent id (from the config)")->required();
   app.add_option("--config", config, "team configuration (YAML)")
@@ -73,9 +72,10 @@ int main(int argc, char** argv) {
   app.add_option("--matched-file", matched_file,
                  "write a JSON line here once every in-neighbour's state topic is matched "
                  "(bench/discovery)");
-  app.add_flag("--realtime", realtime,
-               "real time, with a continuum-sim --realtime: wait for no in-neighbour state, and "
-               "act on missed DDS deadlines (docs/reliability.md)");
+  app.add_flag_callback(
+      "--realtime", [&opt] { opt.time_mode = continuum::TimeMode::kRealtime; },
+      "real time, with a continuum-sim --realtime: wait for no in-neighbour state, and "
+      "act on missed DDS deadlines (docs/reliability.md)");
   std::string stats_file;
   app.add_option("--stats-file", stats_file,
                  "write this agent's statistics (JSON: samples rejected per reason, neighbour "
@@ -88,7 +88,6 @@ int main(int argc, char** argv) {
   } catch (const CLI::ParseError& e) {
     return app.exit(e) == 0 ? 0 : 2;
   }
-  opt.lockstep = !realtime;
   if (!dds_profile.empty()) {
     if (const std::string err = continuum::dds::use_profile_file(dds_profile); !err.empty()) {
       std::fprintf(stderr, "continuum-agent: %s\n", err.c_str());

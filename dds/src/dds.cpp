@@ -94,9 +94,8 @@ fdds::DataWriterQos writer_qos(const Participant& p, Qos qos, const Watch& watch
   if (qos == Qos::kLossless) {
     // KEEP_LAST on the writer side: a reliable KEEP_ALL writer blocks once a
     // reader has left 512 samples unacknowledged, and a reader in a killed
-    // process stays matched until its participant's lease expires (3 s here,
-    // 20 s by default): every teammate's state writer then blocked the team
-    // (seen once the simulator found dead agents in 0.5 s instead of 4 s). A
+    // process stays matched until its participant's lease expires: every
+    // teammate's state writer would then block the team. A
     // live reader 512 samples behind loses the oldest instead, and is told
     // (on_sample_lost, counted by Reader::samples_lost).
     q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;

@@ -8,10 +8,17 @@ namespace continuum::monitor {
 
 namespace cdds = continuum::dds;
 
+namespace {
+double wall_s(std::chrono::steady_clock::time_point t) {
+  return std::chrono::duration<double>(t.time_since_epoch()).count();
+}
+}  // namespace
+
 MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth,
                          const TeamConfig& cfg)
-    : confirm_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
-          std::chrono::duration<double>(confirm_loss_s(cfg.faults, true)))),
+    // The monitor does not know the mode; a stall is not a death, so it
+    // confirms a loss as in lockstep.
+    : limits_(health_limits(cfg.faults, TimeMode::kLockstep)),
       participant_(domain, "continuum-monitor") {
   const double state_deadline = cdds::state_deadline_s(cfg);
   // One reader per agent topic: per-vehicle topics are the design (topics.hpp).
@@ -22,9 +29,10 @@ MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe
         [this, index](bool alive) {
           std::lock_guard<std::mutex> lock(mutex_);
           if (alive)
-            lost_since_.erase(index);
+            tokens_.erase(index);
           else
-            lost_since_.emplace(index, std::chrono::steady_clock::now());
+            tokens_.try_emplace(index, limits_.confirm_s)
+                .first->second.lost(wall_s(std::chrono::steady_clock::now()));
         }));
     cdds::Watch watch{state_deadline, [this, id] {
                         std::lock_guard<std::mutex> lock(mutex_);
@@ -111,25 +119,23 @@ std::vector<int> MonitorNode::take_lost() {
   std::vector<int> out;
   std::lock_guard<std::mutex> lock(mutex_);
   const auto now = std::chrono::steady_clock::now();
-  for (auto it = lost_since_.begin(); it != lost_since_.end();) {
-    if (now - it->second < confirm_) {
+  for (auto it = tokens_.begin(); it != tokens_.end();) {
+    if (!it->second.dead(wall_s(now))) {
       ++it;
       continue;
     }
     if (alive_[it->first]->matched() > 0 && reported_.insert(it->first).second)
       out.push_back(ids_[it->first]);
-    it = lost_since_.erase(it);
+    it = tokens_.erase(it);
   }
   // Silence while the team goes on: in lockstep nothing moves unless every
-  // live vehicle answers, so an agent silent for seconds (wall) while a
-  // teammate's states moved a simulated second past its last one is gone (the
-  // simulator has cut its motors). Both conditions: the wall one keeps
-  // delivery jitter at a high real-time factor from counting, the simulated
-  // one a stall of the whole team.
+  // live vehicle answers, so an agent silent while its teammates' states move
+  // on is gone (the simulator has cut its motors).
   double newest = -1.0;
   for (const auto& [index, stamp] : last_stamp_) newest = std::max(newest, stamp);
   for (const auto& [index, at] : last_state_)
-    if (now - at > kSilent && newest - last_stamp_[index] > kLag_s &&
+    if (silent_while_team_goes_on(limits_, std::chrono::duration<double>(now - at).count(),
+                                  newest - last_stamp_[index]) &&
         reported_.insert(index).second)
       out.push_back(ids_[index]);
   return out;

@@ -2,6 +2,15 @@
 // state topic, the ground truth and the mission command. Readers convert each
 // sample to the library's frames and queue it; the main thread drains the
 // queue into a monitor::Session, so the library never runs in DDS threads.
+// When an agent is taken for lost is TokenHealth and silent_while_team_goes_on
+// (peer_health.hpp).
+//
+// Topics (docs/topics.md), with their QoS preset (dds::Qos):
+//   reads continuum/agent/<id>/state   kLossless (state DEADLINE), per agent
+//         continuum/agent/<id>/alive   each agent's token
+//         continuum/sim/ground_truth   kLossless (state DEADLINE), unless --no-truth
+//         continuum/mission            kLatched
+//   writes nothing
 #pragma once
 
 #include <chrono>
@@ -17,6 +26,7 @@
 #include "continuum/dds/alive.hpp"
 #include "continuum/dds/dds.hpp"
 #include "continuum/monitor/session.hpp"
+#include "continuum/peer_health.hpp"
 #include "continuumPubSubTypes.h"
 
 namespace continuum::monitor {
@@ -54,12 +64,9 @@ class MonitorNode {
   /// Agents whose process died: its liveliness token has been lost for
   /// confirm_loss_s (three leases: the monitor does not know the mode, and a
   /// stall is not a death) while still matched (an orderly exit unmatches at
-  /// once), or no
-  /// state came from it for kSilent (wall) while a teammate's states went on
-  /// for kLag_s of simulated time past its last one. Each id is returned once.
+  /// once), or silent_while_team_goes_on (peer_health.hpp). Each id is
+  /// returned once.
   std::vector<int> take_lost();
-  static constexpr std::chrono::milliseconds kSilent{2000};
-  static constexpr double kLag_s = 1.0;
 
  private:
   using StateReader = continuum::dds::Reader<msg::AgentState, msg::AgentStatePubSubType>;
@@ -69,8 +76,8 @@ class MonitorNode {
   std::mutex mutex_;
   std::condition_variable cv_;
   Inbox inbox_;
-  std::map<std::size_t, std::chrono::steady_clock::time_point> lost_since_;  ///< reader index
-  std::chrono::steady_clock::duration confirm_;  ///< how long a lost token must stay lost
+  HealthLimits limits_;
+  std::map<std::size_t, TokenHealth> tokens_;  ///< tokens reported lost, by reader index
   // Declared after the queue and before the readers: readers go first, the
   // participant last, and no callback outlives the queue.
   continuum::dds::Participant participant_;

@@ -31,8 +31,9 @@ int main(int argc, char** argv) {
   app.add_option("--domain", opt.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--dds-profile", dds_profile,
                  "Fast DDS XML profile (default: $FASTRTPS_DEFAULT_PROFILES_FILE; docs/deploy.md)");
-  app.add_flag("--realtime", opt.realtime,
-               "pace ticks by the wall clock (default: lockstep); the agents need --realtime too");
+  app.add_flag_callback(
+      "--realtime", [&opt] { opt.time_mode = continuum::TimeMode::kRealtime; },
+      "pace ticks by the wall clock (default: lockstep); the agents need --realtime too");
   app.add_option("--max-sim-time", opt.max_sim_time_s,
                  "stop at this simulated time (s); 0: run until stopped")
       ->check(CLI::NonNegativeNumber);
@@ -85,7 +86,7 @@ int main(int argc, char** argv) {
   j["late_commands"] = s.late_commands;
   j["contacts"] = s.contacts;
   j["crashes"] = s.crashes;
-  j["mode"] = opt.realtime ? "realtime" : "lockstep";
+  j["mode"] = opt.time_mode == continuum::TimeMode::kRealtime ? "realtime" : "lockstep";
   for (const auto& [id, n] : s.mocap_lost) j["mocap_lost"][std::to_string(id)] = n;
   j["unresponsive"] = s.unresponsive;
   j["lost_agents"] = nlohmann::json::object();

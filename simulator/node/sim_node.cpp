@@ -23,12 +23,9 @@ std::vector<std::pair<int, Vec3>> initial_positions(const TeamConfig& cfg) {
 
 using Clock = std::chrono::steady_clock;
 
-// A vehicle whose agent has not answered for this many liveliness leases is
-// lost even if its token is still alive: the process runs but hangs. A live
-// agent answers a tick in milliseconds (the simulator re-sends the frame every
-// 0.1 s), but a follower may legitimately wait up to its neighbour wait (2 s,
-// continuum-agent's default) for a teammate that died: the limit is twice that.
-constexpr double kSilentLeases = 8.0;
+double wall_s(Clock::time_point t) {
+  return std::chrono::duration<double>(t.time_since_epoch()).count();
+}
 
 }  // namespace
 
@@ -36,11 +33,12 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
     : cfg_(cfg),
       opt_(opt),
       world_(cfg.sim, initial_positions(cfg)),
-      participant_(opt.domain_id, "continuum-sim") {
+      participant_(opt.domain_id, "continuum-sim"),
+      health_(cfg.agents.size(), opt.time_mode, health_limits(cfg.faults, opt.time_mode)) {
   vehicles_.reserve(cfg.agents.size());
   // Every periodic stream carries a DEADLINE sized to its rate, the same on
   // both ends so that they match (the 400 Hz ones in real time only).
-  const double control_deadline = dds::control_deadline_s(cfg, opt.realtime);
+  const double control_deadline = dds::control_deadline_s(cfg, opt.time_mode);
   const double state_deadline = dds::state_deadline_s(cfg);
   alive_ = std::make_unique<dds::AliveToken>(participant_, dds::topics::sim_alive(),
                                              cfg.faults.liveliness_lease_s);
@@ -86,11 +84,12 @@ void SimNode::on_command(std::size_t index, const msg::MotorCommand& c) {
   std::lock_guard<std::mutex> lock(mutex_);
   Vehicle& v = vehicles_[index];
   // Duplicates (re-sent frames) and stale ticks are ignored: one answer per tick.
-  if (c.tick() != current_tick_ || v.answered_tick == c.tick() || v.lost) return;
-  v.answered_tick = c.tick();
-  v.last_answer = Clock::now();
+  if (c.tick() != current_tick_ || health_.answered_tick(index, c.tick()) || health_.lost(index))
+    return;
+  health_.answered(index, c.tick(), wall_s(Clock::now()));
   v.last = dds::from_msg(c);
   v.done = c.flight_done();
+  if (v.done) health_.done(index);
   ++answers_;
   cv_.notify_all();
 }
@@ -100,11 +99,11 @@ void SimNode::on_liveliness(std::size_t index, bool alive) {
   Vehicle& v = vehicles_[index];
   // Before the first tick a lost token is a process that has not started
   // properly; wait_for_team reports that. Once flying, check_silent decides.
-  if (alive || v.lost || v.done || !started_.load()) {
-    v.liveliness_lost_at.reset();
+  if (alive || health_.lost(index) || v.done || !started_.load()) {
+    health_.token_regained(index);
     return;
   }
-  v.liveliness_lost_at = Clock::now();
+  health_.token_lost(index, wall_s(Clock::now()));
   std::fprintf(stderr, "continuum-sim: agent %d: liveliness lost (%.3f s lease)\n", v.id,
                cfg_.faults.liveliness_lease_s);
   cv_.notify_all();
@@ -115,66 +114,34 @@ void SimNode::on_command_deadline(std::size_t index) {
   Vehicle& v = vehicles_[index];
   // While ticking only: before the first tick and once the flight is done the
   // stream rightly pauses.
-  if (!started_.load() || v.lost || v.done || flight_over_.load()) return;
+  if (!started_.load() || health_.lost(index) || v.done || flight_over_.load()) return;
   ++stats_.command_deadlines_missed[v.id];
   // In real time the vehicle flies on its last command meanwhile (run());
   // say so once. In lockstep the tick simply waits.
-  if (opt_.realtime && stats_.command_deadlines_missed[v.id] == 1)
+  if (realtime() && stats_.command_deadlines_missed[v.id] == 1)
     std::fprintf(stderr,
                  "continuum-sim: agent %d: no motor command within its %.4f s DEADLINE at t = "
                  "%.3f s: holding its last command\n",
-                 v.id, dds::control_deadline_s(cfg_, true), world_time_s_.load());
+                 v.id, dds::control_deadline_s(cfg_, TimeMode::kRealtime), world_time_s_.load());
 }
 
 void SimNode::check_silent() {
-  const double lease_s = cfg_.faults.liveliness_lease_s;
-  const auto now = Clock::now();
-  const auto lease = std::chrono::duration<double>(lease_s);
-  // In lockstep a token must stay lost a while (confirm_loss_s): a process
-  // that only stalled is back by then, and a stall must not change a lockstep
-  // flight; in real time a lapsed lease is a lost vehicle.
-  const auto confirm = std::chrono::duration<double>(confirm_loss_s(cfg_.faults, !opt_.realtime));
-  // Evidence that this process still hears the team: another live vehicle
-  // answered this tick (lockstep) or within a lease (real time). When the
-  // simulator itself stalls, every token looks lost and every vehicle silent
-  // at once (seen once in CI: all five cut together); that is no reason to
-  // cut anyone. A vehicle alone has no witness.
-  auto others_heard = [&](const Vehicle& v) {
-    if (vehicles_.size() == 1) return true;
-    for (const auto& o : vehicles_) {
-      if (&o == &v || o.lost) continue;
-      if (opt_.realtime ? now - o.last_answer < lease : o.answered_tick == current_tick_)
-        return true;
-    }
-    return false;
-  };
-  for (auto& v : vehicles_) {
-    if (v.lost || v.done || v.answered_tick == current_tick_) continue;
-    // In lockstep the clock starts with this tick's frames: while the
-    // simulator itself waited for a dead teammate nobody could answer.
-    const auto since = opt_.realtime ? v.last_answer : std::max(v.last_answer, tick_sent_);
-    const double silent_s = std::chrono::duration<double>(now - since).count();
-    // Token lost (and confirmed) and a lease without an answer: the process
-    // is gone. Silence alone takes kSilentLeases: a process alive but hung.
-    const bool token_gone = v.liveliness_lost_at && now - *v.liveliness_lost_at >= confirm;
-    const bool by_liveliness = token_gone && silent_s >= lease_s && others_heard(v);
-    if (by_liveliness || silent_s > kSilentLeases * lease_s) {
-      v.lost = true;
-      std::fprintf(stderr, "continuum-sim: agent %d %s, silent for %.3f s\n", v.id,
-                   by_liveliness ? "lost its liveliness" : "hung", silent_s);
-    }
-  }
+  for (const AgentsHealth::Lost& l : health_.check(wall_s(Clock::now())))
+    std::fprintf(stderr, "continuum-sim: agent %d %s, silent for %.3f s\n", vehicles_[l.index].id,
+                 l.reason == AgentsHealth::Loss::kLiveliness ? "lost its liveliness" : "hung",
+                 l.silent_s);
 }
 
 std::size_t SimNode::live_vehicles() const {
   std::size_t n = 0;
-  for (const auto& v : vehicles_) n += v.lost ? 0 : 1;
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) n += health_.lost(i) ? 0 : 1;
   return n;
 }
 
 void SimNode::cut_lost_vehicles() {
-  for (auto& v : vehicles_) {
-    if (!v.lost || v.motors_cut) continue;
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    Vehicle& v = vehicles_[i];
+    if (!health_.lost(i) || v.motors_cut) continue;
     v.motors_cut = true;
     // What a vehicle whose flight computer died does: its ESCs stop, it falls.
     world_.stop_motors(v.id);
@@ -188,7 +155,7 @@ bool SimNode::wait_for_team(const std::atomic<bool>& stop) {
   auto last_report = Clock::now();
   for (;;) {
     if (stop.load()) return false;
-    bool ready = have_mission_.load() || opt_.realtime;
+    bool ready = have_mission_.load() || realtime();
     for (const auto& v : vehicles_)
       ready = ready && v.sensors->matched() > 0 && v.command->matched() > 0;
     const bool truth_ready = truth_->matched() >= opt_.truth_readers;
@@ -202,7 +169,7 @@ bool SimNode::wait_for_team(const std::atomic<bool>& stop) {
       std::fprintf(stderr, "continuum-sim: waiting for%s%s%s\n",
                    missing.empty() ? "" : (" agents" + missing).c_str(),
                    truth_ready ? "" : " (a ground-truth reader)",
-                   have_mission_.load() || opt_.realtime ? "" : " (and the mission command)");
+                   have_mission_.load() || realtime() ? "" : " (and the mission command)");
     }
     std::unique_lock<std::mutex> lock(mutex_);
     cv_.wait_for(lock, std::chrono::milliseconds(20));
@@ -254,7 +221,7 @@ bool SimNode::run(const std::atomic<bool>& stop) {
   if (!wait_for_team(stop)) return true;
   {
     std::lock_guard<std::mutex> lock(mutex_);
-    for (auto& v : vehicles_) v.last_answer = Clock::now();
+    health_.start(wall_s(Clock::now()));
   }
   started_.store(true);
   const double rate = cfg_.sim.control_rate_hz;
@@ -275,12 +242,12 @@ bool SimNode::run(const std::atomic<bool>& stop) {
     const auto sent = Clock::now();
     publish_sensors();
     std::unique_lock<std::mutex> lock(mutex_);
-    tick_sent_ = sent;
-    if (opt_.realtime) {
+    health_.tick_sent(k, wall_s(sent));
+    if (realtime()) {
       const auto deadline = wall0 + std::chrono::duration_cast<Clock::duration>(period * (k + 1));
       cv_.wait_until(lock, deadline, [&] { return stop.load(); });
-      for (auto& v : vehicles_)
-        if (v.answered_tick != k && !v.lost) ++stats_.late_commands;
+      for (std::size_t i = 0; i < vehicles_.size(); ++i)
+        if (!health_.answered_tick(i, k) && !health_.lost(i)) ++stats_.late_commands;
       check_silent();
     } else {
       // Lockstep: wait for every vehicle; re-send the frame now and then in
@@ -300,21 +267,23 @@ bool SimNode::run(const std::atomic<bool>& stop) {
         }
       }
       if (answers_ < live_vehicles() && !stop.load()) {
-        for (const auto& v : vehicles_)
-          if (v.answered_tick != k && !v.lost) stats_.unresponsive.push_back(v.id);
+        for (std::size_t i = 0; i < vehicles_.size(); ++i)
+          if (!health_.answered_tick(i, k) && !health_.lost(i))
+            stats_.unresponsive.push_back(vehicles_[i].id);
         ok = false;
         break;
       }
     }
     if (stop.load()) break;
-    if (!opt_.realtime)
+    if (!realtime())
       stats_.roundtrip_us.push_back(static_cast<float>(
           std::chrono::duration<double, std::micro>(Clock::now() - sent).count()));
     bool all_done = true;
-    for (const auto& v : vehicles_) {
+    for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+      const Vehicle& v = vehicles_[i];
       world_.set_command(v.id, v.last);
       // A lost vehicle cannot say it is done; the others finishing ends the flight.
-      all_done = all_done && (v.done || v.lost);
+      all_done = all_done && (v.done || health_.lost(i));
     }
     cut_lost_vehicles();
     lock.unlock();

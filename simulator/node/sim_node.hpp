@@ -2,6 +2,15 @@
 // the clock. Lockstep: tick k's SensorFrames go out, and the world advances
 // only when every vehicle's MotorCommand for tick k is in. Real time: ticks
 // are paced by the wall clock and a late command is replaced by the last one.
+// When an agent is taken for lost is continuum::AgentsHealth (peer_health.hpp).
+//
+// Topics (docs/topics.md), with their QoS preset (dds::Qos):
+//   writes continuum/sim/vehicle/<id>/sensors  kStream   (DEADLINE in real time), per vehicle
+//          continuum/sim/ground_truth          kLossless (state DEADLINE)
+//          continuum/sim/alive                 liveliness token (MANUAL_BY_TOPIC)
+//   reads  continuum/agent/<id>/motor_command  kStream   (DEADLINE in real time), per vehicle
+//          continuum/agent/<id>/alive          each agent's token
+//          continuum/mission                   kLatched
 #pragma once
 
 #include <atomic>
@@ -17,6 +26,7 @@
 #include "continuum/config.hpp"
 #include "continuum/dds/alive.hpp"
 #include "continuum/dds/dds.hpp"
+#include "continuum/peer_health.hpp"
 #include "continuum/sim/world.hpp"
 #include "continuumPubSubTypes.h"
 
@@ -24,7 +34,7 @@ namespace continuum::sim {
 
 struct SimNodeOptions {
   int domain_id = 0;
-  bool realtime = false;
+  TimeMode time_mode = TimeMode::kLockstep;
   double max_sim_time_s = 0.0;       ///< 0: run until stopped
   double lockstep_timeout_s = 10.0;  ///< wall time an agent may take to answer one tick
   /// Ground-truth readers (monitors, loggers) the first tick waits for: a
@@ -72,15 +82,11 @@ class SimNode {
     std::unique_ptr<dds::Reader<msg::MotorCommand, msg::MotorCommandPubSubType>> command;
     std::unique_ptr<dds::AliveWatch> alive;  ///< its agent's liveliness token
     MotorCommand last{};
-    bool done = false;  ///< its agent said the flight is over
-    /// Wall time its agent's token was reported lost, if it is (mutex_).
-    std::optional<std::chrono::steady_clock::time_point> liveliness_lost_at;
-    bool lost = false;                                    ///< its agent is gone (check_silent)
-    bool motors_cut = false;                              ///< lost, and the world was told
-    std::chrono::steady_clock::time_point last_answer{};  ///< wall time of its latest command
-    std::uint64_t answered_tick = ~0ull;                  ///< tick of the latest command received
+    bool done = false;        ///< its agent said the flight is over
+    bool motors_cut = false;  ///< lost (health_), and the world was told
   };
 
+  bool realtime() const { return opt_.time_mode == TimeMode::kRealtime; }
   bool wait_for_team(const std::atomic<bool>& stop);
   void publish_sensors();
   void publish_truth();
@@ -90,8 +96,7 @@ class SimNode {
   /// Stops the motors of newly lost vehicles (run thread: the world is not shared).
   void cut_lost_vehicles();           ///< under mutex_
   std::size_t live_vehicles() const;  ///< under mutex_
-  /// Marks lost the vehicles whose agent lost its liveliness and has not
-  /// answered for a lease, or has not answered for kSilentLeases leases (wall).
+  /// Marks lost the vehicles health_ takes for lost or hung, saying so.
   void check_silent();  ///< under mutex_
 
   TeamConfig cfg_;
@@ -111,7 +116,7 @@ class SimNode {
   std::atomic<bool> started_{false};       ///< ticking: a lost command writer is a dead agent
   std::atomic<double> world_time_s_{0.0};  ///< for messages from DDS threads
   std::atomic<bool> flight_over_{false};   ///< every vehicle done: streams pause
-  std::chrono::steady_clock::time_point tick_sent_{};  ///< this tick's frames went out (mutex_)
+  AgentsHealth health_;  ///< under mutex_: answers and tokens of the agents (wall clock)
   SimStats stats_;
   msg::SensorFrame frame_;  // reused: GroundTruth/SensorFrame are large-ish
   msg::GroundTruth truth_msg_;

@@ -173,3 +173,70 @@ TEST(PositionController, HoverNeedsTheWeight) {
   EXPECT_NEAR(c.thrust_target(Vec3::Zero(), tilted).thrust_N,
               kVehicle.mass_kg * kGravity_m_s2 * std::cos(0.3), 1e-12);
 }
+
+// Single steps in closed form beside the closed-loop bands above: a failure
+// here points at the law itself.
+namespace single_step {
+
+using continuum::agent::sqrt_controller;
+
+TEST(SqrtController, ZeroGainGivesZero) {
+  EXPECT_EQ(sqrt_controller(1.0, 0.0, 2.0), 0.0);
+  EXPECT_EQ(sqrt_controller(-3.0, 0.0, 2.0), 0.0);
+  EXPECT_EQ(sqrt_controller(1.0, -1.0, 2.0), 0.0);
+}
+
+TEST(SqrtController, LinearWithinAccelOverKpSquared) {
+  const double kp = 2.0, accel = 3.0;  // linear region |e| <= 0.75 m
+  EXPECT_EQ(sqrt_controller(0.0, kp, accel), 0.0);
+  EXPECT_DOUBLE_EQ(sqrt_controller(0.5, kp, accel), 1.0);
+  EXPECT_DOUBLE_EQ(sqrt_controller(-0.75, kp, accel), -1.5);
+}
+
+TEST(SqrtController, BeyondItTheSpeedThatStopsAtTheSetpoint) {
+  const double kp = 2.0, accel = 3.0, linear = accel / (kp * kp);
+  for (double e : {1.0, 2.5, 10.0}) {
+    const double v = sqrt_controller(e, kp, accel);
+    // Decelerating at `accel` from v covers v^2 / (2 accel); the linear part
+    // near the setpoint covers the rest (linear / 2 in this law).
+    EXPECT_NEAR(v * v / (2.0 * accel), e - 0.5 * linear, 1e-12) << e;
+    EXPECT_DOUBLE_EQ(sqrt_controller(-e, kp, accel), -v) << e;  // odd
+  }
+}
+
+TEST(SqrtController, ContinuousWithAContinuousSlopeAtTheSwitch) {
+  const double kp = 2.0, accel = 3.0, linear = accel / (kp * kp);
+  const double h = 1e-7;
+  const double below = sqrt_controller(linear - h, kp, accel);
+  const double above = sqrt_controller(linear + h, kp, accel);
+  EXPECT_NEAR(above - below, 2.0 * h * kp, 1e-9);  // no jump, slope kp either side
+  EXPECT_NEAR(sqrt_controller(linear, kp, accel), kp * linear, 1e-12);
+  const double slope_above = (sqrt_controller(linear + 2 * h, kp, accel) - above) / h;
+  EXPECT_NEAR(slope_above, kp, 1e-5);
+}
+
+TEST(VelocityLoop, FirstStepIsFeedForwardPlusProportional) {
+  ControlParams p;
+  p.velocity.drag_compensation = false;
+  PositionController c(p.position, p.velocity, kVehicle);
+  // The first step has no derivative (no previous velocity) and an empty
+  // integrator: a = a_ff + kp (v_cmd - v), within the limits.
+  const Vec3 a = c.update_velocity(Vec3(0.2, -0.1, 0.05), Vec3(0.1, 0.0, 0.0), Vec3::Zero(), kDt);
+  EXPECT_NEAR(a.x(), 0.1 + p.velocity.kp_xy_1_s * 0.2, 1e-12);
+  EXPECT_NEAR(a.y(), p.velocity.kp_xy_1_s * -0.1, 1e-12);
+  EXPECT_NEAR(a.z(), p.velocity.kp_z_1_s * 0.05, 1e-12);
+  // ...and the integrator took one step of ki * error * dt.
+  EXPECT_NEAR(c.integrator_m_s2().x(), p.velocity.ki_xy_1_s2 * 0.2 * kDt, 1e-15);
+  EXPECT_NEAR(c.integrator_m_s2().z(), p.velocity.ki_z_1_s2 * 0.05 * kDt, 1e-15);
+}
+
+TEST(VelocityLoop, ZeroErrorAtRestGivesZeroCommand) {
+  ControlParams p;
+  PositionController c(p.position, p.velocity, kVehicle);
+  PositionSetpoint sp;
+  sp.position_m = Vec3(1.0, 2.0, 1.5);
+  const Vec3 a = c.update(sp, sp.position_m, Vec3::Zero(), kDt);
+  EXPECT_EQ(a, Vec3::Zero());
+}
+
+}  // namespace single_step

@@ -472,3 +472,72 @@ TEST_F(LauncherTest, SendsTheMissionCommand) {
   EXPECT_FALSE(got[0].land_now());
   EXPECT_EQ(got[0].config_fingerprint(), continuum::load_team_config(config).fingerprint);
 }
+
+// The exit-status policy, outcome by outcome (no processes).
+namespace exit_policy {
+namespace cl = continuum::launch;
+
+cl::RunEnd ended(cl::Outcome o, int monitor_code = cl::kExitHeld) {
+  cl::RunEnd e;
+  e.outcome = o;
+  e.monitor_code = monitor_code;
+  return e;
+}
+
+TEST(ExitStatus, AFlightThatEndedExitsWithTheMonitorsVerdict) {
+  for (int m : {cl::kExitHeld, cl::kExitViolated, cl::kExitBadInput, cl::kExitFailure})
+    EXPECT_EQ(cl::exit_status(ended(cl::Outcome::kFlightEnded, m)), m) << m;
+}
+
+TEST(ExitStatus, AnUncleanShutdownOfAnotherProcessIsAFailure) {
+  cl::RunEnd e = ended(cl::Outcome::kFlightEnded, cl::kExitViolated);
+  e.others_clean = false;
+  EXPECT_EQ(cl::exit_status(e), cl::kExitFailure);
+}
+
+TEST(ExitStatus, ADeadAgentIsAFailureUnlessTheInputWasBad) {
+  cl::RunEnd e = ended(cl::Outcome::kAgentFailed, cl::kExitHeld);
+  e.agent_died = true;
+  EXPECT_EQ(cl::exit_status(e), cl::kExitFailure);
+  e.monitor_code = cl::kExitBadInput;
+  EXPECT_EQ(cl::exit_status(e), cl::kExitBadInput);
+  e = ended(cl::Outcome::kChildFailed);
+  e.agent_died = true;
+  EXPECT_EQ(cl::exit_status(e), cl::kExitFailure);
+}
+
+TEST(ExitStatus, EveryOtherOutcomeIsAFailure) {
+  for (cl::Outcome o : {cl::Outcome::kChildFailed, cl::Outcome::kTimeout, cl::Outcome::kSpawnFailed,
+                        cl::Outcome::kInterrupted})
+    EXPECT_EQ(cl::exit_status(ended(o)), cl::kExitFailure) << cl::to_string(o);
+}
+
+TEST(ExitStatus, InterruptedWinsOverEverything) {
+  for (cl::Outcome o :
+       {cl::Outcome::kFlightEnded, cl::Outcome::kAgentFailed, cl::Outcome::kChildFailed,
+        cl::Outcome::kTimeout, cl::Outcome::kInterrupted, cl::Outcome::kSpawnFailed}) {
+    cl::RunEnd e = ended(o);
+    e.interrupted = true;
+    e.agent_died = true;
+    EXPECT_EQ(cl::exit_status(e), cl::kExitInterrupted) << cl::to_string(o);
+  }
+}
+
+TEST(ExitStatus, AFailedPlotFailsOnlyAHeldFlight) {
+  cl::RunEnd e = ended(cl::Outcome::kFlightEnded, cl::kExitHeld);
+  e.plot_failed = true;
+  EXPECT_EQ(cl::exit_status(e), cl::kExitFailure);
+  e.monitor_code = cl::kExitViolated;
+  EXPECT_EQ(cl::exit_status(e), cl::kExitViolated);
+}
+
+TEST(ExitStatus, OutcomesHaveTheirJsonNames) {
+  EXPECT_STREQ(cl::to_string(cl::Outcome::kFlightEnded), "flight_ended");
+  EXPECT_STREQ(cl::to_string(cl::Outcome::kAgentFailed), "agent_failed");
+  EXPECT_STREQ(cl::to_string(cl::Outcome::kChildFailed), "child_failed");
+  EXPECT_STREQ(cl::to_string(cl::Outcome::kTimeout), "timeout");
+  EXPECT_STREQ(cl::to_string(cl::Outcome::kInterrupted), "interrupted");
+  EXPECT_STREQ(cl::to_string(cl::Outcome::kSpawnFailed), "spawn_failed");
+}
+
+}  // namespace exit_policy

@@ -36,8 +36,9 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
       "run timed out, 130 interrupted). See docs/launch.md.",
       "continuum-launch");
   app.add_option("CONFIG", o.config, "team configuration (YAML, docs/config.md)")->required();
-  app.add_flag("--realtime", o.realtime,
-               "run the simulator in real time (passed to continuum-sim)");
+  app.add_flag_callback(
+      "--realtime", [&o] { o.time_mode = TimeMode::kRealtime; },
+      "run the simulator in real time (passed to continuum-sim)");
   app.add_flag(
       "--json", o.json,
       "print one JSON object with the results on stdout; children's output goes to stderr");
@@ -273,7 +274,7 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
   // must not tick on silently until the wall-clock timeout.
   sim.argv.insert(sim.argv.end(),
                   {"--max-sim-time", std::to_string(flight_sim_time_limit_s(opt, cfg))});
-  if (opt.realtime) sim.argv.push_back("--realtime");
+  if (opt.time_mode == TimeMode::kRealtime) sim.argv.push_back("--realtime");
   out.push_back(std::move(sim));
 
   for (const auto& a : cfg.agents) {
@@ -283,7 +284,7 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
     // In real time no agent may wait for its in-neighbours (a stalled one
     // would stall it too): each flies on what it has and the link's DEADLINE
     // says when that is too old.
-    if (opt.realtime) agent.argv.push_back("--realtime");
+    if (opt.time_mode == TimeMode::kRealtime) agent.argv.push_back("--realtime");
     out.push_back(std::move(agent));
   }
 
@@ -426,6 +427,34 @@ int exit_code_from_monitor(const ExitStatus& s) {
       (s.code == kExitHeld || s.code == kExitViolated || s.code == kExitBadInput))
     return s.code;
   return kExitFailure;
+}
+
+const char* to_string(Outcome o) {
+  switch (o) {
+    case Outcome::kFlightEnded:
+      return "flight_ended";
+    case Outcome::kAgentFailed:
+      return "agent_failed";
+    case Outcome::kChildFailed:
+      return "child_failed";
+    case Outcome::kTimeout:
+      return "timeout";
+    case Outcome::kInterrupted:
+      return "interrupted";
+    case Outcome::kSpawnFailed:
+      return "spawn_failed";
+  }
+  return "spawn_failed";
+}
+
+int exit_status(const RunEnd& e) {
+  if (e.interrupted) return kExitInterrupted;
+  int code = kExitFailure;
+  if (e.outcome == Outcome::kFlightEnded || e.outcome == Outcome::kAgentFailed)
+    code = e.others_clean ? e.monitor_code : kExitFailure;
+  if (e.agent_died && code != kExitBadInput) code = kExitFailure;
+  if (e.plot_failed && code == kExitHeld) code = kExitFailure;
+  return code;
 }
 
 nlohmann::json read_json_file(const std::string& path, std::string* error) {

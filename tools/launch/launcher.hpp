@@ -24,7 +24,7 @@ inline constexpr int kExitInterrupted = 130;  ///< SIGINT / SIGTERM / SIGHUP
 
 struct Options {
   std::string config;
-  bool realtime = false;
+  TimeMode time_mode = TimeMode::kLockstep;
   bool json = false;
   std::optional<int> domain;
   std::vector<std::string> sets;
@@ -139,6 +139,34 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
 /// as 2, anything else (3 = incomplete, a signal, ...) kExitFailure.
 int exit_code_from_monitor(const ExitStatus& s);
 
+/// How a run ended: the "outcome" of --json.
+enum class Outcome {
+  kFlightEnded,  ///< the monitor exited: the flight is over
+  kAgentFailed,  ///< the flight ended, but an agent died during it
+  kChildFailed,  ///< the simulator, the monitor or a helper ended first
+  kTimeout,      ///< --timeout passed (wall clock)
+  kInterrupted,  ///< a signal stopped the run
+  kSpawnFailed,  ///< the team could not be started or sent its mission
+};
+/// flight_ended, agent_failed, child_failed, timeout, interrupted, spawn_failed.
+const char* to_string(Outcome o);
+
+/// What the launcher's exit status depends on, once the team is down.
+struct RunEnd {
+  Outcome outcome = Outcome::kSpawnFailed;
+  bool interrupted = false;         ///< a signal stopped the team (also during the plot)
+  int monitor_code = kExitFailure;  ///< exit_code_from_monitor() of a flight that ended
+  bool others_clean = true;         ///< sim, surviving agents and discovery exited 0
+  bool agent_died = false;          ///< an agent died during the flight
+  bool plot_failed = false;         ///< --plot was asked for and failed
+};
+/// The exit status policy: kExitInterrupted when interrupted; for a flight
+/// that ended, the monitor's verdict if every other process exited cleanly,
+/// else kExitFailure; a dead agent makes any status but kExitBadInput
+/// kExitFailure, and so does a failed plot of a held flight; every other
+/// outcome is kExitFailure.
+int exit_status(const RunEnd& e);
+
 /// The whole JSON object in `path`, or null (with the reason in *error).
 nlohmann::json read_json_file(const std::string& path, std::string* error);
 
@@ -147,7 +175,7 @@ nlohmann::json read_json_file(const std::string& path, std::string* error);
 /// launcher's own outcome, exit_status and mission timing.
 struct RunResult {
   int domain = 0;
-  std::string outcome;  ///< flight_ended, child_failed, timeout, interrupted, spawn_failed
+  std::string outcome;  ///< to_string(Outcome)
   int exit_status = 0;
   double takeoff_time_s = 0.0;
   double mission_start_time_s = 0.0;

@@ -23,6 +23,7 @@
 #include "continuum/config.hpp"
 #include "continuum/dds/dds.hpp"
 #include "continuum/dds/topics.hpp"
+#include "continuum/peer_health.hpp"
 #include "continuumPubSubTypes.h"
 #include "launcher.hpp"
 #include "process.hpp"
@@ -136,6 +137,30 @@ class Launcher {
   void report_kills(const std::vector<cl::Child*>& which, int sig);
   int plot(const std::string& bin_dir, const std::string& log);
 
+  // What the four steps of run() share.
+  struct Run {
+    cl::TempDir tmp;
+    cl::RunFiles files;
+    cl::RunResult result;
+    cl::Outcome outcome = cl::Outcome::kSpawnFailed;
+    cl::Clock::time_point deadline;
+    std::vector<cl::Child*> sim, agents, monitor, discovery;
+    std::string failure;  ///< why the team could not start or get its mission
+    bool ended_early = false;
+    // Our own participant: it carries the MissionCommand for the whole run.
+    std::unique_ptr<cdds::Participant> participant;
+    std::unique_ptr<MissionWriter> writer;
+    TeamModes modes;
+    std::vector<std::unique_ptr<StateReader>> state_readers;
+    continuum::msg::MissionCommand cmd;
+    std::vector<cl::Child*> dead_agents;
+  };
+  void spawn(Run& r, int domain, const std::string& bin_dir, const std::string& dds_profile,
+             const cl::Deployment& dep);
+  void wait_until_ready(Run& r, int domain);
+  void supervise(Run& r);
+  int tear_down(Run& r, const std::string& bin_dir);
+
   const cl::Options& opt_;
   continuum::TeamConfig cfg_;
   cl::SignalWatch& signals_;
@@ -212,65 +237,73 @@ void clean_dead_shm() {
 
 int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds_profile,
                   const cl::Deployment& dep) {
+  Run r;
+  spawn(r, domain, bin_dir, dds_profile, dep);
+  wait_until_ready(r, domain);
+  supervise(r);
+  return tear_down(r, bin_dir);
+}
+
+// Spawns the team (sim, agents, monitor, the discovery server if any).
+void Launcher::spawn(Run& r, int domain, const std::string& bin_dir, const std::string& dds_profile,
+                     const cl::Deployment& dep) {
   if (!std::getenv("CONTINUUM_NO_SHM_CLEAN")) clean_dead_shm();
-  cl::TempDir tmp;
-  cl::RunFiles files{tmp.path() + "/sim_stats.json", tmp.path() + "/monitor.json", opt_.log,
-                     tmp.path() + "/monitor.ready"};
-  if (files.log.empty() && !opt_.plot_dir.empty()) files.log = tmp.path() + "/flight.csv";
+  r.files = cl::RunFiles{r.tmp.path() + "/sim_stats.json", r.tmp.path() + "/monitor.json", opt_.log,
+                         r.tmp.path() + "/monitor.ready"};
+  if (r.files.log.empty() && !opt_.plot_dir.empty()) r.files.log = r.tmp.path() + "/flight.csv";
   const bool monitor_live = !opt_.no_monitor_live && !opt_.json && ::isatty(STDOUT_FILENO);
 
-  cl::RunResult result;
-  result.domain = domain;
-  result.takeoff_time_s = opt_.takeoff_at_s;
-  result.mission_start_time_s =
+  r.result.domain = domain;
+  r.result.takeoff_time_s = opt_.takeoff_at_s;
+  r.result.mission_start_time_s =
       opt_.start_at_s.value_or(cl::default_start_at_s(cfg_, opt_.takeoff_at_s));
-  result.config_fingerprint = cfg_.fingerprint;
+  r.result.config_fingerprint = cfg_.fingerprint;
 
   const auto commands =
-      cl::team_commands(opt_, cfg_, bin_dir, domain, dds_profile, files, monitor_live, dep);
-  const auto deadline = cl::Clock::now() + std::chrono::duration_cast<cl::Clock::duration>(
-                                               std::chrono::duration<double>(opt_.timeout_s));
+      cl::team_commands(opt_, cfg_, bin_dir, domain, dds_profile, r.files, monitor_live, dep);
+  r.deadline = cl::Clock::now() + std::chrono::duration_cast<cl::Clock::duration>(
+                                      std::chrono::duration<double>(opt_.timeout_s));
 
-  std::vector<cl::Child*> sim, agents, monitor, discovery;
-  std::string failure;
   try {
-    for (const auto& cmd : commands) {
-      cl::Child& c = team_.spawn(cmd);
-      (cmd.name == "sim"         ? sim
-       : cmd.name == "monitor"   ? monitor
-       : cmd.name == "discovery" ? discovery
-                                 : agents)
+    for (const auto& spawn_cmd : commands) {
+      cl::Child& c = team_.spawn(spawn_cmd);
+      (spawn_cmd.name == "sim"         ? r.sim
+       : spawn_cmd.name == "monitor"   ? r.monitor
+       : spawn_cmd.name == "discovery" ? r.discovery
+                                       : r.agents)
           .push_back(&c);
     }
-    if (!discovery.empty())
+    if (!r.discovery.empty())
       say("discovery server on " + cl::discovery_env(dep) +
           (opt_.netns.empty() ? "" : " (" + cl::netns_name(opt_.netns, "discovery") + ")"));
   } catch (const cl::SpawnError& e) {
-    failure = e.what();
+    r.failure = e.what();
   }
+}
 
-  bool ended_early = false;
+// Waits until the monitor has matched the team, then sends the MissionCommand.
+void Launcher::wait_until_ready(Run& r, int domain) {
   // The monitor must see the flight from its first sample: in lockstep nothing
   // moves before the MissionCommand, so it goes out once the monitor has matched.
-  if (failure.empty()) {
+  if (r.failure.empty()) {
     const auto give_up = cl::Clock::now() + std::chrono::seconds(60);
-    while (!std::filesystem::exists(files.monitor_ready)) {
+    while (!std::filesystem::exists(r.files.monitor_ready)) {
       if (cl::Clock::now() > give_up) {
-        failure = "the monitor did not match the team within 60 s";
+        r.failure = "the monitor did not match the team within 60 s";
         break;
       }
       auto ev = team_.step(std::chrono::milliseconds(20), &signals_);
       if (std::any_of(ev.signals.begin(), ev.signals.end(), is_interrupt)) {
-        result.outcome = "interrupted";
+        r.outcome = cl::Outcome::kInterrupted;
         interrupted_ = true;
-        ended_early = true;
+        r.ended_early = true;
         break;
       }
       if (!ev.exited.empty()) {
-        result.outcome = "child_failed";
+        r.outcome = cl::Outcome::kChildFailed;
         say(ev.exited.front()->name() + " " + ev.exited.front()->status().describe() +
             " before the flight started; tearing the team down");
-        ended_early = true;
+        r.ended_early = true;
         break;
       }
     }
@@ -278,58 +311,55 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
 
   // Our own participant: it carries the MissionCommand for the whole run
   // (transient local, so a process that joins late still gets it).
-  std::unique_ptr<cdds::Participant> participant;
-  std::unique_ptr<MissionWriter> writer;
-  TeamModes modes;
-  std::vector<std::unique_ptr<StateReader>> state_readers;
-  continuum::msg::MissionCommand cmd;
-  if (failure.empty() && !ended_early) {
+  if (r.failure.empty() && !r.ended_early) {
     try {
-      participant = std::make_unique<cdds::Participant>(domain, "continuum-launch");
-      writer = std::make_unique<MissionWriter>(*participant, cdds::topics::mission(),
-                                               cdds::Qos::kLatched);
+      r.participant = std::make_unique<cdds::Participant>(domain, "continuum-launch");
+      r.writer = std::make_unique<MissionWriter>(*r.participant, cdds::topics::mission(),
+                                                 cdds::Qos::kLatched);
       // Transient local covers late joiners, but waiting for the team's readers
       // (bounded) first means the command does not depend on history at all.
-      const std::size_t expected = agents.size() + sim.size() + monitor.size();
+      const std::size_t expected = r.agents.size() + r.sim.size() + r.monitor.size();
       double match_wait_s = 10.0;
       if (const char* w = std::getenv("CONTINUUM_MISSION_MATCH_WAIT_S"))
         match_wait_s = std::atof(w);
       const auto match_deadline =
           cl::Clock::now() + std::chrono::duration_cast<cl::Clock::duration>(
                                  std::chrono::duration<double>(match_wait_s));
-      while (static_cast<std::size_t>(writer->matched()) < expected &&
+      while (static_cast<std::size_t>(r.writer->matched()) < expected &&
              cl::Clock::now() < match_deadline)
         std::this_thread::sleep_for(std::chrono::milliseconds(10));
-      if (opt_.realtime)
+      if (opt_.time_mode == continuum::TimeMode::kRealtime)
         for (const auto& a : cfg_.agents)
-          state_readers.push_back(std::make_unique<StateReader>(
-              *participant, cdds::topics::state(a.id), cdds::Qos::kLossless,
-              [&modes, id = a.id](const continuum::msg::AgentState& s) {
+          r.state_readers.push_back(std::make_unique<StateReader>(
+              *r.participant, cdds::topics::state(a.id), cdds::Qos::kLossless,
+              [&modes = r.modes, id = a.id](const continuum::msg::AgentState& s) {
                 std::lock_guard<std::mutex> lock(modes.mutex);
                 modes.mode[id] = static_cast<continuum::FlightMode>(s.mode());
               }));
-      cmd = mission_command(cfg_, result.takeoff_time_s, result.mission_start_time_s);
-      if (!writer->write(cmd)) failure = "Fast DDS refused the MissionCommand";
+      r.cmd = mission_command(cfg_, r.result.takeoff_time_s, r.result.mission_start_time_s);
+      if (!r.writer->write(r.cmd)) r.failure = "Fast DDS refused the MissionCommand";
     } catch (const cdds::DdsError& e) {
-      failure = std::string("DDS: ") + e.what();
+      r.failure = std::string("DDS: ") + e.what();
     }
-    if (failure.empty())
-      say("domain " + std::to_string(domain) + ", " + std::to_string(agents.size()) +
-          " agents; take-off at " + fmt_s(result.takeoff_time_s) + " s, mission start at " +
-          fmt_s(result.mission_start_time_s) + " s (sim time)");
+    if (r.failure.empty())
+      say("domain " + std::to_string(domain) + ", " + std::to_string(r.agents.size()) +
+          " agents; take-off at " + fmt_s(r.result.takeoff_time_s) + " s, mission start at " +
+          fmt_s(r.result.mission_start_time_s) + " s (sim time)");
   }
+}
 
+// The flight, until the monitor exits, a process fails, the timeout or a signal.
+void Launcher::supervise(Run& r) {
   // The flight: it ends when the monitor exits; the sim ending first is a failure.
   cl::Child* culprit = nullptr;
-  std::vector<cl::Child*> dead_agents;
   std::optional<cl::Clock::time_point> landing_since;
-  if (ended_early) {
+  if (r.ended_early) {
     // Reported above; the teardown below stops what is left.
-  } else if (failure.empty()) {
+  } else if (r.failure.empty()) {
     for (;;) {
       const auto now = cl::Clock::now();
-      if (now >= deadline) {
-        result.outcome = "timeout";
+      if (now >= r.deadline) {
+        r.outcome = cl::Outcome::kTimeout;
         say("timed out after " + fmt_s(opt_.timeout_s) + " s (wall clock); tearing the team down");
         break;
       }
@@ -337,19 +367,19 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
       const cl::Clock::duration tick = landing_since
                                            ? cl::Clock::duration(std::chrono::milliseconds(200))
                                            : cl::Clock::duration(std::chrono::seconds(1));
-      auto ev = team_.step(std::min<cl::Clock::duration>(deadline - now, tick), &signals_);
+      auto ev = team_.step(std::min<cl::Clock::duration>(r.deadline - now, tick), &signals_);
       if (std::any_of(ev.signals.begin(), ev.signals.end(), is_interrupt)) {
-        result.outcome = "interrupted";
+        r.outcome = cl::Outcome::kInterrupted;
         // Real time: vehicles in the air must come down before anything
         // stops, so the first Ctrl-C sends land_now and waits for the team
         // to be on the ground (bounded). A second one, or lockstep, stops now.
-        if (!opt_.realtime || landing_since || !writer) {
+        if (opt_.time_mode == continuum::TimeMode::kLockstep || landing_since || !r.writer) {
           interrupted_ = true;
           break;
         }
-        cmd.seq(cmd.seq() + 1);
-        cmd.land_now(true);
-        writer->write(cmd);
+        r.cmd.seq(r.cmd.seq() + 1);
+        r.cmd.land_now(true);
+        r.writer->write(r.cmd);
         landing_since = cl::Clock::now();
         say("interrupted: landing the team (land_now), then stopping; interrupt again to stop at "
             "once");
@@ -363,7 +393,7 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
                                      cfg_.control.land_detect_s);
         const bool timed_out =
             cl::Clock::now() - *landing_since > std::chrono::duration<double>(land_s);
-        if (modes.all_down(ids) || timed_out) {
+        if (r.modes.all_down(ids) || timed_out) {
           say(timed_out ? "the team did not report landed within " + fmt_s(land_s) + " s; stopping"
                         : "the team is down; stopping");
           interrupted_ = true;
@@ -371,26 +401,26 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
         }
       }
       for (cl::Child* c : ev.exited) {
-        if (c == monitor.front()) continue;
+        if (c == r.monitor.front()) continue;
         // A dead agent is a vehicle down, not the end of the flight: the
         // simulator stops its motors, the others fly on under their failsafes
         // and the monitor judges what happens. Anything else ending is.
-        if (std::find(agents.begin(), agents.end(), c) != agents.end()) {
-          dead_agents.push_back(c);
+        if (std::find(r.agents.begin(), r.agents.end(), c) != r.agents.end()) {
+          r.dead_agents.push_back(c);
           say(c->name() + " " + c->status().describe() + "; the rest of the team flies on");
         } else if (!culprit) {
           culprit = c;
         }
       }
       if (culprit) {
-        result.outcome = "child_failed";
+        r.outcome = cl::Outcome::kChildFailed;
         say(culprit->name() + " " + culprit->status().describe() + "; tearing the team down");
-        if (!sim.empty() && culprit == sim.front()) {
-          // The agents detect a dead simulator by its liveliness lease, enter
+        if (!r.sim.empty() && culprit == r.sim.front()) {
+          // The agents detect a dead simulator (SimulatorHealth), enter
           // failsafe and exit saying so: give them that long before SIGTERM.
-          // (Within one lease by liveliness, four by silence; see agent_node.cpp.)
-          const double wait_s = 4.0 * cfg_.faults.liveliness_lease_s + 1.5;
-          team_.wait_all(agents,
+          const double wait_s =
+              continuum::health_limits(cfg_.faults, opt_.time_mode).sim_loss_exit_s;
+          team_.wait_all(r.agents,
                          cl::Clock::now() + std::chrono::duration_cast<cl::Clock::duration>(
                                                 std::chrono::duration<double>(wait_s)),
                          &signals_, [this](int sig) {
@@ -400,16 +430,19 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
         }
         break;
       }
-      if (std::find(ev.exited.begin(), ev.exited.end(), monitor.front()) != ev.exited.end()) {
-        result.outcome = "flight_ended";
+      if (std::find(ev.exited.begin(), ev.exited.end(), r.monitor.front()) != ev.exited.end()) {
+        r.outcome = cl::Outcome::kFlightEnded;
         break;
       }
     }
   } else {
-    result.outcome = "spawn_failed";
-    say(failure + "; tearing the team down");
+    r.outcome = cl::Outcome::kSpawnFailed;
+    say(r.failure + "; tearing the team down");
   }
+}
 
+// Stops what is left, gathers the results and decides the exit status.
+int Launcher::tear_down(Run& r, const std::string& bin_dir) {
   // Teardown. The sim goes before the agents: it would report an agent that
   // stops answering as a failure.
   if (interrupted_) {
@@ -418,63 +451,62 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
     for (auto& c : team_.children()) all.push_back(c.get());
     stop(all, SIGINT);
   } else {
-    stop(monitor, SIGTERM);  // a monitor still running writes the summary so far
-    stop(sim, SIGTERM);
-    stop(agents, SIGTERM);
+    stop(r.monitor, SIGTERM);  // a monitor still running writes the summary so far
+    stop(r.sim, SIGTERM);
+    stop(r.agents, SIGTERM);
     // Last, so nobody loses discovery while stopping; SIGTERM would kill it
     // without its own shutdown (exit 143), SIGINT ends it with 0.
-    stop(discovery, SIGINT);
+    stop(r.discovery, SIGINT);
   }
-  state_readers.clear();
-  writer.reset();
-  participant.reset();
+  r.state_readers.clear();
+  r.writer.reset();
+  r.participant.reset();
 
   std::string err;
-  result.sim = cl::read_json_file(files.sim_stats, &err);
-  if (result.sim.is_null() && !sim.empty()) say("no simulator stats: " + err);
-  result.monitor = cl::read_json_file(files.monitor_json, &err);
-  if (result.monitor.is_null() && !monitor.empty()) say("no monitor summary: " + err);
+  r.result.sim = cl::read_json_file(r.files.sim_stats, &err);
+  if (r.result.sim.is_null() && !r.sim.empty()) say("no simulator stats: " + err);
+  r.result.monitor = cl::read_json_file(r.files.monitor_json, &err);
+  if (r.result.monitor.is_null() && !r.monitor.empty()) say("no monitor summary: " + err);
 
-  int code = cl::kExitFailure;
-  if (interrupted_) {
-    code = cl::kExitInterrupted;
-  } else if (result.outcome == "flight_ended") {
-    const auto& ms = monitor.front()->status();
-    code = cl::exit_code_from_monitor(ms);
-    if (code == cl::kExitFailure) say("monitor " + ms.describe());
+  cl::RunEnd end;
+  end.agent_died = !r.dead_agents.empty();
+  if (!interrupted_ && r.outcome == cl::Outcome::kFlightEnded) {
+    const auto& ms = r.monitor.front()->status();
+    end.monitor_code = cl::exit_code_from_monitor(ms);
+    if (end.monitor_code == cl::kExitFailure) say("monitor " + ms.describe());
     // The contract: sim and agents exit 0 on SIGTERM; anything else is a fault.
-    std::vector<cl::Child*> rest = sim;
-    rest.insert(rest.end(), agents.begin(), agents.end());
-    rest.insert(rest.end(), discovery.begin(), discovery.end());
+    std::vector<cl::Child*> rest = r.sim;
+    rest.insert(rest.end(), r.agents.begin(), r.agents.end());
+    rest.insert(rest.end(), r.discovery.begin(), r.discovery.end());
     for (auto* c : rest)
       if (!c->status().success() &&
-          std::find(dead_agents.begin(), dead_agents.end(), c) == dead_agents.end()) {
+          std::find(r.dead_agents.begin(), r.dead_agents.end(), c) == r.dead_agents.end()) {
         say(c->name() + " " + c->status().describe() + " at shutdown");
-        code = cl::kExitFailure;
+        end.others_clean = false;
       }
   }
-  if (!dead_agents.empty() && !interrupted_) {
+  if (!r.dead_agents.empty() && !interrupted_) {
     // Named once more at the end, where a reader of the log looks first.
-    for (auto* c : dead_agents)
+    for (auto* c : r.dead_agents)
       say(c->name() + " " + c->status().describe() + " during the flight");
-    if (result.outcome == "flight_ended") result.outcome = "agent_failed";
-    if (code != cl::kExitBadInput) code = cl::kExitFailure;
+    if (r.outcome == cl::Outcome::kFlightEnded) r.outcome = cl::Outcome::kAgentFailed;
   }
+  end.outcome = r.outcome;
+  if (!opt_.plot_dir.empty() && !interrupted_) end.plot_failed = plot(bin_dir, r.files.log) != 0;
+  end.interrupted = interrupted_;
+  const int code = cl::exit_status(end);
+  r.result.outcome = cl::to_string(r.outcome);
 
-  if (!opt_.plot_dir.empty() && !interrupted_) {
-    if (plot(bin_dir, files.log) != 0 && code == cl::kExitHeld) code = cl::kExitFailure;
-    if (interrupted_) code = cl::kExitInterrupted;
-  }
-
-  for (auto& c : team_.children()) result.processes.emplace_back(c->name(), c->status().describe());
-  result.exit_status = code;
+  for (auto& c : team_.children())
+    r.result.processes.emplace_back(c->name(), c->status().describe());
+  r.result.exit_status = code;
   if (opt_.json) {
-    std::cout << cl::result_json(result).dump(2) << std::endl;
+    std::cout << cl::result_json(r.result).dump(2) << std::endl;
   } else {
     std::string how;
-    for (const auto& [name, desc] : result.processes)
+    for (const auto& [name, desc] : r.result.processes)
       how += (how.empty() ? "" : "; ") + name + " " + desc;
-    say("done (" + result.outcome + ", exit " + std::to_string(code) + "): " + how);
+    say("done (" + r.result.outcome + ", exit " + std::to_string(code) + "): " + how);
   }
   return code;
 }

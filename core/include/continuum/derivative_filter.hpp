@@ -42,7 +42,6 @@ class DerivativeFilter {
   /// Throws std::logic_error if not ready().
   Eigen::VectorXd velocity() const;
   double period_s() const { return T_; }
-  double last_stamp_s() const { return last_stamp_; }
   std::size_t resets() const { return resets_; }  ///< gaps that forced a reset
 
  private:

@@ -3,6 +3,7 @@
 // before it can reach a flight stack or a judgement.
 #pragma once
 
+#include "continuum/time_mode.hpp"
 #include "continuum/yaml_node.hpp"
 
 namespace continuum {
@@ -44,9 +45,9 @@ struct FaultParams {
   /// key liveliness_lease (s, wall clock): lease of every process's liveliness
   /// token (continuum/agent/<id>/alive, continuum/sim/alive: MANUAL_BY_TOPIC,
   /// asserted every lease/3). A process killed with SIGKILL is declared lost
-  /// this long after its last assertion. Half a second rather than a few 60 Hz
-  /// periods: the shared 2-core test machine stalls processes for 100+ ms
-  /// under load, and a false loss stops a vehicle.
+  /// this long after its last assertion. Longer than a loaded machine stalls a
+  /// process (docs/reliability.md): a false loss stops a vehicle. Every other
+  /// silence limit derives from it (health_limits, peer_health.hpp).
   double liveliness_lease_s = 0.5;
   /// key deadline_periods: DEADLINE (wall clock) of every periodic stream, in
   /// periods of its rate: states and ground truth at simulation.mocap.rate_hz (15 ->
@@ -69,10 +70,9 @@ FaultParams parse_fault_params(const yaml::Node& section);
 /// How long (s, wall clock) a liveliness token must stay lost before its
 /// process is taken for dead. Real time: at once (a lapsed lease is a lost
 /// vehicle). Lockstep: three leases more, because a lockstep flight must not
-/// change when a process only stalls, and on this shared machine processes
-/// were seen to stall for about a second while a teammate was being killed.
-inline double confirm_loss_s(const FaultParams& f, bool lockstep) {
-  return lockstep ? 3.0 * f.liveliness_lease_s : 0.0;
+/// change when a process only stalls (docs/reliability.md).
+inline double confirm_loss_s(const FaultParams& f, TimeMode mode) {
+  return mode == TimeMode::kLockstep ? 3.0 * f.liveliness_lease_s : 0.0;
 }
 
 /// The DEADLINE (s, wall clock) of a stream published at `rate_hz`.

@@ -36,7 +36,6 @@ class Node {
 
   bool is_map() const { return node_.IsMap(); }
   bool is_sequence() const { return node_.IsSequence(); }
-  bool is_scalar() const { return node_.IsScalar(); }
   std::size_t size() const { return node_.size(); }
 
   bool has(const std::string& key) const;

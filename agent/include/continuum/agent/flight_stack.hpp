@@ -62,7 +62,6 @@ class FlightStack {
   /// lands. Landed after an abort counts as done (mission_complete()), so the
   /// team's flight ends. Before the mission it simply lands.
   void abort_plan();
-  bool plan_aborted() const { return abort_at_s_.has_value(); }
   static constexpr double kAbortHold_s = 1.0;
 
   /// One control tick at time t_s; imu is this tick's sample.

@@ -16,8 +16,8 @@ inline double state_deadline_s(const TeamConfig& cfg) {
 /// simulation.control_rate: with --realtime only, 0 (none) in lockstep, where
 /// a miss could only be counted and the per-sample deadline timers cost speed
 /// (docs/topics.md).
-inline double control_deadline_s(const TeamConfig& cfg, bool realtime) {
-  return realtime ? deadline_s(cfg.faults, cfg.sim.control_rate_hz) : 0.0;
+inline double control_deadline_s(const TeamConfig& cfg, TimeMode mode) {
+  return mode == TimeMode::kRealtime ? deadline_s(cfg.faults, cfg.sim.control_rate_hz) : 0.0;
 }
 
 }  // namespace continuum::dds

@@ -154,7 +154,6 @@ class MissionPhase {
   std::optional<double> plan_time(double time_s) const;
   /// Call once per sample, in time order.
   bool judge(const Sample& s);
-  bool land_ordered() const { return land_now_; }
   /// Plan time of the first sample cut off by an ordered landing.
   std::optional<double> cut_at_plan_time_s() const { return cut_; }
 

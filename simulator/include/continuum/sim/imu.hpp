@@ -20,7 +20,6 @@ class ImuModel {
   const Vec3& gyro_bias_rad_s() const { return gyro_bias_; }
   const Vec3& accel_bias_m_s2() const { return accel_bias_; }
   double gyro_sigma_rad_s() const { return gyro_sigma_; }
-  double accel_sigma_m_s2() const { return accel_sigma_; }
 
  private:
   NormalSource rng_;
