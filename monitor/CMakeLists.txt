@@ -14,5 +14,5 @@ target_compile_options(continuum_monitorlib PRIVATE ${CONTINUUM_WARNINGS})
 
 # continuum-monitor: the DDS node around the library.
 add_executable(continuum-monitor node/main.cpp node/monitor_node.cpp)
-target_link_libraries(continuum-monitor PRIVATE continuum_monitorlib continuum_dds CLI11::CLI11)
+target_link_libraries(continuum-monitor PRIVATE continuum_monitorlib continuum_dds_roles CLI11::CLI11)
 target_compile_options(continuum-monitor PRIVATE ${CONTINUUM_WARNINGS})

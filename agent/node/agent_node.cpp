@@ -4,7 +4,7 @@
 #include <chrono>
 #include <cstdio>
 
-#include "continuum/dds/convert.hpp"
+#include "continuum/dds/convert_roles.hpp"
 #include "continuum/dds/deadlines.hpp"
 #include "continuum/dds/topics.hpp"
 #include "continuum/schedule.hpp"
@@ -424,15 +424,7 @@ void AgentNode::publish_state(std::uint64_t tick) {
   const AgentStatus& s = stack_.status();
   state_msg_.id(id_);
   state_msg_.tick(tick);
-  state_msg_.stamp_s(s.stamp_s);
-  state_msg_.mode(static_cast<std::uint8_t>(s.mode));
-  state_msg_.position_m(dds::to_msg(s.position_m));
-  state_msg_.velocity_m_s(dds::to_msg(s.velocity_m_s));
-  state_msg_.desired_position_m(dds::to_msg(s.desired_position_m));
-  state_msg_.global_desired_m(dds::to_msg(s.global_desired_m));
-  state_msg_.mocap_gaps(s.mocap_gaps);
-  state_msg_.stale_neighbor_events(s.stale_neighbor_events);
-  state_msg_.using_fallback(s.using_fallback);
+  dds::to_msg(s, state_msg_);
   state_msg_.mission_complete(stack_.mission_complete());
   state_msg_.config_fingerprint(cfg_.fingerprint);
   state_msg_.link_lost(static_cast<std::uint32_t>(link_lost()));

@@ -1,6 +1,6 @@
 #include "monitor_node.hpp"
 
-#include "continuum/dds/convert.hpp"
+#include "continuum/dds/convert_roles.hpp"
 #include "continuum/dds/deadlines.hpp"
 #include "continuum/dds/topics.hpp"
 
@@ -41,24 +41,7 @@ MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe
     states_.push_back(std::make_unique<StateReader>(
         participant_, cdds::topics::state(id), cdds::Qos::kLossless,
         [this, id, index](const msg::AgentState& m) {
-          StateFrame f;
-          f.id = m.id();
-          f.topic_id = id;
-          f.velocity_m_s = cdds::from_msg(m.velocity_m_s());
-          f.tick = m.tick();
-          f.stamp_s = m.stamp_s();
-          f.mode = static_cast<FlightMode>(m.mode());
-          f.position_m = cdds::from_msg(m.position_m());
-          f.desired_position_m = cdds::from_msg(m.desired_position_m());
-          f.global_desired_m = cdds::from_msg(m.global_desired_m());
-          f.mission_complete = m.mission_complete();
-          f.config_fingerprint = m.config_fingerprint();
-          f.using_fallback = m.using_fallback();
-          f.mocap_gaps = m.mocap_gaps();
-          f.stale_neighbor_events = m.stale_neighbor_events();
-          f.link_lost = m.link_lost();
-          f.rejected_samples = m.rejected_samples();
-          f.deadlines_missed = m.deadlines_missed();
+          const StateFrame f = cdds::state_frame_from_msg(m, id);
           {
             std::lock_guard<std::mutex> lock(mutex_);
             inbox_.states.push_back(f);
@@ -74,14 +57,7 @@ MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe
     truth_ = std::make_unique<TruthReader>(
         participant_, cdds::topics::ground_truth(), cdds::Qos::kLossless,
         [this](const msg::GroundTruth& m) {
-          TruthFrame f;
-          f.tick = m.tick();
-          f.time_s = m.time_s();
-          f.contacts = m.contacts();
-          for (const auto& v : m.vehicles()) {
-            f.positions_m[v.id()] = cdds::from_msg(v.position_m());
-            if (v.crashed()) f.crashed.insert(v.id());
-          }
+          TruthFrame f = cdds::truth_frame_from_msg(m);
           {
             std::lock_guard<std::mutex> lock(mutex_);
             inbox_.truths.push_back(std::move(f));
@@ -93,12 +69,7 @@ MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe
   mission_ =
       std::make_unique<MissionReader>(participant_, cdds::topics::mission(), cdds::Qos::kLatched,
                                       [this](const msg::MissionCommand& m) {
-                                        MissionFrame f;
-                                        f.seq = m.seq();
-                                        f.takeoff_time_s = m.takeoff_time_s();
-                                        f.mission_start_time_s = m.mission_start_time_s();
-                                        f.land_now = m.land_now();
-                                        f.config_fingerprint = m.config_fingerprint();
+                                        const MissionFrame f = cdds::mission_frame_from_msg(m);
                                         {
                                           std::lock_guard<std::mutex> lock(mutex_);
                                           inbox_.missions.push_back(f);

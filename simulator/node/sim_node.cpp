@@ -4,7 +4,7 @@
 #include <cstdio>
 #include <thread>
 
-#include "continuum/dds/convert.hpp"
+#include "continuum/dds/convert_roles.hpp"
 #include "continuum/dds/deadlines.hpp"
 #include "continuum/dds/topics.hpp"
 #include "continuum/schedule.hpp"
@@ -182,18 +182,7 @@ void SimNode::publish_sensors() {
     // fill a dead process's shared-memory port.
     if (v.motors_cut) continue;
     const SensorFrame& s = world_.sensors(v.id);
-    frame_.tick(s.tick);
-    frame_.time_s(s.time_s);
-    frame_.imu_stamp_s(s.imu.stamp_s);
-    frame_.gyro_rad_s(dds::to_msg(s.imu.gyro_rad_s));
-    frame_.accel_m_s2(dds::to_msg(s.imu.accel_m_s2));
-    frame_.attitude_stamp_s(s.attitude.stamp_s);
-    frame_.attitude(dds::to_msg(s.attitude.attitude));
-    frame_.rate_rad_s(dds::to_msg(s.attitude.rate_rad_s));
-    const std::size_t n = std::min<std::size_t>(s.mocap.size(), frame_.mocap().size());
-    frame_.mocap_count(static_cast<std::uint8_t>(n));
-    for (std::size_t i = 0; i < n; ++i) frame_.mocap()[i] = dds::to_msg(s.mocap[i]);
-    frame_.mocap_lost_total(s.mocap_lost_total);
+    dds::to_msg(s, frame_);
     v.sensors->write(frame_);
   }
 }
@@ -206,13 +195,7 @@ void SimNode::publish_truth() {
   out.resize(vehicles_.size());
   for (std::size_t i = 0; i < vehicles_.size(); ++i) {
     const VehicleTruth& t = world_.truth(vehicles_[i].id);
-    out[i].id(t.id);
-    out[i].position_m(dds::to_msg(t.position_m));
-    out[i].velocity_m_s(dds::to_msg(t.velocity_m_s));
-    out[i].attitude(dds::to_msg(t.attitude));
-    out[i].on_ground(t.on_ground);
-    out[i].crashed(t.crashed);
-    out[i].motors_stopped(t.motors_stopped);
+    dds::to_msg(t, out[i]);
   }
   truth_->write(truth_msg_);
 }

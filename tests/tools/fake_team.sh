@@ -55,6 +55,10 @@ echo "$tag up"
 touch "$d/$tag.ready"
 
 if [ "$FAKE_FAIL" = "$tag" ]; then
+  # Fail once the monitor has set its traps (bounded: 5 s), so a loaded
+  # machine cannot turn its TERM handling into a kill.
+  n=0
+  while [ ! -e "$d/monitor.ready" ] && [ $n -lt 500 ]; do sleep 0.01; n=$((n + 1)); done
   sleep 0.1
   echo "$tag failing" >&2
   exit 1

@@ -1,0 +1,30 @@
+// Conversions between the generated DDS message types and the value types of
+// the simulator, agent and monitor libraries. They live here, beside
+// convert.hpp, so the nodes only move messages; they are a library of their
+// own (continuum_dds_roles) because continuum_dds itself knows only core.
+#pragma once
+
+#include "continuum.h"
+#include "continuum/agent/flight_stack.hpp"
+#include "continuum/dds/convert.hpp"
+#include "continuum/monitor/assembler.hpp"
+#include "continuum/monitor/session.hpp"
+#include "continuum/sim/world.hpp"
+
+namespace continuum::dds {
+
+/// Fills `out` in place (the simulator reuses one message per vehicle): at
+/// most out.mocap().size() mocap samples ride in one frame.
+void to_msg(const sim::SensorFrame& s, msg::SensorFrame& out);
+void to_msg(const sim::VehicleTruth& t, msg::VehicleTruth& out);
+
+/// The flight stack's part of an agent's state; the node adds its own fields
+/// (id, tick, fingerprint, fault counters).
+void to_msg(const agent::AgentStatus& s, msg::AgentState& out);
+
+/// topic_id: the agent whose topic carried the sample.
+monitor::StateFrame state_frame_from_msg(const msg::AgentState& m, int topic_id);
+monitor::TruthFrame truth_frame_from_msg(const msg::GroundTruth& m);
+monitor::MissionFrame mission_frame_from_msg(const msg::MissionCommand& m);
+
+}  // namespace continuum::dds
