@@ -28,6 +28,8 @@ FlightStack::FlightStack(int id, const TeamConfig& cfg)
       pos_(cfg.control.position, cfg.control.velocity, cfg.sim.vehicle),
       att_(cfg.control.attitude, cfg.control.rate, cfg.sim.vehicle),
       mixer_(cfg.sim.vehicle) {
+  // The climb: the altitude in 2-D, each vehicle's own plan height in 3-D.
+  altitude_m_ = guidance_.start_height_m();
   if (!guidance_.is_leader() && guidance_.follower_mode() == FollowerMode::kLocal)
     neighbors_.emplace(guidance_.weights(), cp_.neighbor_timeout_s);
   status_.mocap_age_s = std::numeric_limits<double>::infinity();
@@ -156,8 +158,12 @@ PositionSetpoint FlightStack::mission_setpoint(double t_s, bool* fallback, Vec3*
     return g;
   }
   PositionSetpoint sp;
-  sp.position_m << local->position_m, altitude_m_;
-  sp.velocity_m_s << local->velocity_m_s, 0.0;
+  sp.position_m = local->position_m;
+  sp.velocity_m_s = local->velocity_m_s;
+  if (guidance_.dimension() == 2) {
+    sp.position_m.z() = altitude_m_;
+    sp.velocity_m_s.z() = 0.0;
+  }
   // The neighbours' accelerations are not published; the plan's is what they
   // are all flying, and without it the followers' mutual lag compounds.
   if (cp_.local_plan_acceleration) sp.acceleration_m_s2 = g.acceleration_m_s2;

@@ -27,21 +27,18 @@ Eigen::MatrixXd leader_reference(const TeamConfig& cfg, const std::vector<int>& 
   return P0;
 }
 
-const PlanSpec& planar_plan(const TeamConfig& cfg) {
-  if (cfg.team.dimension != 2)
-    throw std::invalid_argument("the flight stack flies planar teams (team.dimension 2), not " +
-                                std::to_string(cfg.team.dimension));
-  return cfg.plan;
-}
-
 }  // namespace
 
 MissionGuidance::MissionGuidance(int id, const TeamConfig& cfg)
     : id_(id),
       leader_(find_agent(id, cfg).role == Role::kLeader),
       follower_mode_(cfg.team.follower_mode),
+      dim_(cfg.team.dimension),
       altitude_m_(cfg.team.altitude_m),
-      plan_(planar_plan(cfg), cfg.leader_ids(), leader_reference(cfg, cfg.leader_ids())) {
+      plan_(cfg.plan, cfg.leader_ids(), leader_reference(cfg, cfg.leader_ids())) {
+  if (dim_ != 2 && dim_ != 3)
+    throw std::invalid_argument("the flight stack flies 2-D or 3-D teams, not dimension " +
+                                std::to_string(dim_));
   const AgentSpec& me = find_agent(id, cfg);
   r0_ = me.position_m;
   const std::vector<int>& lids = plan_.leader_ids();
@@ -59,20 +56,27 @@ MissionGuidance::MissionGuidance(int id, const TeamConfig& cfg)
 }
 
 PositionSetpoint MissionGuidance::global(double tau_s) const {
+  // A planar team flies at the altitude; a 3-D team takes z from the plan.
   PositionSetpoint sp;
   sp.position_m.z() = altitude_m_;
   if (leader_) {
-    sp.position_m.head<2>() = plan_.leader_positions(tau_s).row(leader_row_).transpose();
-    sp.velocity_m_s.head<2>() = plan_.leader_velocities(tau_s).row(leader_row_).transpose();
-    sp.acceleration_m_s2.head<2>() = plan_.leader_accelerations(tau_s).row(leader_row_).transpose();
+    sp.position_m.head(dim_) = plan_.leader_positions(tau_s).row(leader_row_).transpose();
+    sp.velocity_m_s.head(dim_) = plan_.leader_velocities(tau_s).row(leader_row_).transpose();
+    sp.acceleration_m_s2.head(dim_) =
+        plan_.leader_accelerations(tau_s).row(leader_row_).transpose();
     return sp;
   }
   const Affine a = plan_.affine(tau_s);
   const Affine ar = plan_.affine_rate(tau_s);
-  sp.position_m.head<2>() = a.Q * r0_ + a.d;
-  sp.velocity_m_s.head<2>() = ar.Q * r0_ + ar.d;
-  sp.acceleration_m_s2.head<2>() = plan_.leader_accelerations(tau_s).transpose() * leader_weights_;
+  sp.position_m.head(dim_) = a.Q * r0_ + a.d;
+  sp.velocity_m_s.head(dim_) = ar.Q * r0_ + ar.d;
+  sp.acceleration_m_s2.head(dim_) =
+      plan_.leader_accelerations(tau_s).transpose() * leader_weights_;
   return sp;
+}
+
+double MissionGuidance::start_height_m() const {
+  return dim_ == 2 ? altitude_m_ : global(0.0).position_m.z();
 }
 
 // ---------------------------------------------------------------------------
@@ -103,7 +107,7 @@ void NeighborTable::drop(int id) {
 }
 
 std::optional<NeighborTable::Local> NeighborTable::local_desired(double t_s) {
-  Local out{Vec2::Zero(), Vec2::Zero()};
+  Local out{Vec3::Zero(), Vec3::Zero()};
   any_stale_ = false;
   for (const auto& [j, w] : weights_) {
     auto it = states_.find(j);
@@ -114,8 +118,8 @@ std::optional<NeighborTable::Local> NeighborTable::local_desired(double t_s) {
       any_stale_ = true;
       continue;
     }
-    out.position_m += w * it->second.position_m.head<2>();
-    out.velocity_m_s += w * it->second.velocity_m_s.head<2>();
+    out.position_m += w * it->second.position_m;
+    out.velocity_m_s += w * it->second.velocity_m_s;
   }
   if (any_stale_) return std::nullopt;
   return out;

@@ -11,6 +11,7 @@
 
 #include "continuum/formation.hpp"
 #include "continuum/safety.hpp"
+#include "continuum/team.hpp"
 
 namespace continuum {
 
@@ -101,7 +102,7 @@ double non_negative(const yaml::Node& n, const char* unit) {
 }
 
 TeamSpec parse_team(const yaml::Node& n) {
-  n.allow_keys({"dimension", "epsilon", "delta", "altitude", "follower_mode"});
+  n.allow_keys({"dimension", "epsilon", "delta", "altitude", "min_height", "follower_mode"});
   TeamSpec t;
   const yaml::Node dim = n["dimension"];
   t.dimension = dim.as<int>();
@@ -109,7 +110,18 @@ TeamSpec parse_team(const yaml::Node& n) {
     dim.fail("must be 2 (planar team) or 3 (four leaders), found " + std::to_string(t.dimension));
   t.epsilon_m = positive(n["epsilon"], "m");
   t.delta_m = positive(n["delta"], "m");
-  t.altitude_m = positive(n["altitude"], "m");
+  if (t.dimension == 2) {
+    t.altitude_m = positive(n["altitude"], "m");
+    if (auto h = n.optional("min_height"))
+      h->fail("applies to 3-D teams, whose heights come from the deformation; a planar team "
+              "flies at team.altitude");
+  } else {
+    if (auto a = n.optional("altitude"))
+      a->fail("a 3-D team takes every vehicle's height from the deformation (its positions' z); "
+              "give team.min_height, the ground clearance the plan must keep, instead");
+    t.altitude_m = 0.0;
+    if (auto h = n.optional("min_height")) t.min_height_m = non_negative(*h, "m");
+  }
   if (auto m = n.optional("follower_mode")) {
     const auto s = m->as<std::string>();
     if (s == "global")
@@ -285,24 +297,45 @@ void validate_formation(int dim, const std::vector<AgentSpec>& agents, const Age
 }
 
 // Q = R(rotate) * H(shear) * S(scale): scale first, then shear, then rotate.
-Eigen::Matrix2d transform_matrix(const yaml::Node& wp) {
-  Eigen::Matrix2d S = Eigen::Matrix2d::Identity();
+// In 3-D the shear is x += k y as in 2-D, and `rotate` turns about the
+// vertical axis (a number) or about any axis ({axis: [x, y, z], angle: deg}).
+Eigen::MatrixXd transform_matrix(const yaml::Node& wp, int dim) {
+  Eigen::MatrixXd S = Eigen::MatrixXd::Identity(dim, dim);
   if (auto s = wp.optional("scale")) {
     if (s->is_sequence()) {
       const auto v = s->as<std::vector<double>>();
-      if (v.size() != 2)
-        s->fail("per-axis scale needs 2 entries [sx, sy], found " + std::to_string(v.size()));
-      S.diagonal() << v[0], v[1];
+      if (static_cast<int>(v.size()) != dim)
+        s->fail("per-axis scale needs " + std::to_string(dim) + " entries " +
+                (dim == 2 ? "[sx, sy]" : "[sx, sy, sz]") + ", found " + std::to_string(v.size()));
+      for (int k = 0; k < dim; ++k) S(k, k) = v[static_cast<std::size_t>(k)];
     } else {
       S *= s->as<double>();
     }
   }
-  Eigen::Matrix2d H = Eigen::Matrix2d::Identity();
+  Eigen::MatrixXd H = Eigen::MatrixXd::Identity(dim, dim);
   if (auto h = wp.optional("shear")) H(0, 1) = h->as<double>();
-  Eigen::Matrix2d R = Eigen::Matrix2d::Identity();
+  Eigen::MatrixXd R = Eigen::MatrixXd::Identity(dim, dim);
   if (auto r = wp.optional("rotate")) {
-    const double a = r->as<double>() * std::numbers::pi / 180.0;
-    R << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+    Eigen::Vector3d axis = Eigen::Vector3d::UnitZ();
+    double deg = 0.0;
+    if (r->is_map()) {
+      if (dim != 3)
+        r->fail("a rotation about an axis needs a 3-D team; in 2-D 'rotate' is an angle (degrees)");
+      r->allow_keys({"axis", "angle"});
+      const yaml::Node an = (*r)["axis"];
+      const auto v = an.as<std::vector<double>>();
+      if (v.size() != 3) an.fail("expected 3 components [x, y, z], found " + std::to_string(v.size()));
+      axis = Eigen::Vector3d(v[0], v[1], v[2]);
+      if (!(axis.norm() > 1e-12) || !axis.allFinite()) an.fail("the rotation axis must not be zero");
+      deg = (*r)["angle"].as<double>();
+    } else {
+      deg = r->as<double>();
+    }
+    const double a = deg * std::numbers::pi / 180.0;
+    if (dim == 2)
+      R << std::cos(a), -std::sin(a), std::sin(a), std::cos(a);
+    else
+      R = Eigen::AngleAxisd(a, axis.normalized()).toRotationMatrix();
   }
   return R * H * S;
 }
@@ -365,11 +398,8 @@ PlanSpec parse_plan(const yaml::Node& n, const TeamSpec& team,
             "a single-vehicle team has no leading triangle to transform; give explicit "
             "'leaders: {" +
             std::to_string(leaders[0]) + ": [...]}' positions");
-      if (dim != 2)
-        wn.fail("transform waypoints (scale, rotate, shear) are not supported yet for dimension " +
-                std::to_string(dim) + "; give explicit 'leaders' positions");
-      const Eigen::Matrix2d Q = transform_matrix(wn);
-      Eigen::Vector2d t = Eigen::Vector2d::Zero();
+      const Eigen::MatrixXd Q = transform_matrix(wn, dim);
+      Eigen::VectorXd t = Eigen::VectorXd::Zero(dim);
       if (auto tn = wn.optional("translate")) t = parse_position(*tn, dim);
       for (int id : leaders) {
         wp.leaders[id] = centroid + t + Q * (ref[id] - centroid);
@@ -408,6 +438,25 @@ PlanSpec parse_plan(const yaml::Node& n, const TeamSpec& team,
     ++index;
   }
   return p;
+}
+
+// 3-D: heights come from the deformation, so the plan itself must keep every
+// vehicle clear of the ground and the take-off columns apart.
+void check_heights(const TeamConfig& cfg, const yaml::Node& plan) {
+  const double grown = cfg.team.epsilon_m + cfg.team.delta_m;
+  const LowestBall low = lowest_ball(cfg);
+  if (low.height_m < cfg.team.min_height_m)
+    plan["waypoints"].at(static_cast<std::size_t>(low.waypoint))
+        .fail("this waypoint takes agent " + std::to_string(low.agent) + " to a height where its " +
+              "ball grown by delta reaches down to " + fmt(low.height_m) +
+              " m, below team.min_height " + fmt(cfg.team.min_height_m) + " m");
+  const GroundGap gap = closest_on_ground(cfg);
+  if (gap.distance_m < 2.0 * grown)
+    plan["waypoints"].at(0).fail(
+        "agents " + std::to_string(gap.a) + " and " + std::to_string(gap.b) + " stand " +
+        fmt(gap.distance_m) + " m apart on the ground below their start positions, less than " +
+        "2 (epsilon + delta) = " + fmt(2.0 * grown) +
+        " m: they take off vertically from there and could collide");
 }
 
 void emit_canonical(YAML::Emitter& e, const YAML::Node& n) {
@@ -517,6 +566,7 @@ TeamConfig parse_team_config(const yaml::Node& root) {
   cfg.agents = parse_agents(agents, cfg.team.dimension, where);
   validate_formation(cfg.team.dimension, cfg.agents, where, agents);
   cfg.plan = parse_plan(root["plan"], cfg.team, cfg.agents);
+  if (cfg.team.dimension == 3 && !cfg.single_vehicle()) check_heights(cfg, root["plan"]);
   // An empty section (`simulation:`) means "all defaults", like an absent one.
   if (auto s = root.optional("simulation"); s && !s->raw().IsNull())
     cfg.sim = parse_simulation_params(*s);

@@ -72,12 +72,12 @@ TEST(MissionGuidance, FollowerGlobalIsTheAffineImageWithConsistentFeedForward) {
   }
 }
 
-TEST(MissionGuidance, RejectsUnknownAgentsAndNonPlanarTeams) {
+TEST(MissionGuidance, RejectsUnknownAgentsAndOtherDimensions) {
   const TeamConfig cfg = five_agent();
   EXPECT_THROW(MissionGuidance(9, cfg), std::invalid_argument);
-  TeamConfig three_d = cfg;
-  three_d.team.dimension = 3;
-  EXPECT_THROW(MissionGuidance(1, three_d), std::invalid_argument);
+  TeamConfig four_d = cfg;
+  four_d.team.dimension = 4;
+  EXPECT_THROW(MissionGuidance(1, four_d), std::invalid_argument);
 }
 
 TEST(NeighborTable, LocalSetpointIsTheWeightedSumOfNeighbours) {
@@ -100,8 +100,8 @@ TEST(NeighborTable, LocalSetpointIsTheWeightedSumOfNeighbours) {
       }
       const auto local = table.local_desired(t);
       ASSERT_TRUE(local.has_value());
-      EXPECT_LT((local->position_m - f.local_desired(id, positions)).norm(), 1e-12);
-      EXPECT_LT((local->velocity_m_s - v_sum).norm(), 1e-12);
+      EXPECT_LT((local->position_m.head<2>() - f.local_desired(id, positions)).norm(), 1e-12);
+      EXPECT_LT((local->velocity_m_s.head<2>() - v_sum).norm(), 1e-12);
     }
     EXPECT_EQ(table.stale_events(), 0u);
   }

@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <numbers>
 #include <random>
 #include <sstream>
 
@@ -174,18 +175,33 @@ TEST(TeamConfig, FollowerModeLocalAndDefault) {
 }
 
 TEST(TeamConfig, ThreeDimensionalTeamIsExpressible) {
-  const TeamConfig c = parse(R"(team: {dimension: 3, epsilon: 0.28, delta: 0.40, altitude: 1.5}
+  const TeamConfig c = parse(R"(team: {dimension: 3, epsilon: 0.28, delta: 0.40}
 agents:
-  - {id: 1, role: leader, position: [0.0, 0.0, 0.0]}
-  - {id: 2, role: leader, position: [4.0, 0.0, 0.0]}
-  - {id: 3, role: leader, position: [0.0, 4.0, 0.0]}
-  - {id: 4, role: leader, position: [0.0, 0.0, 4.0]}
-  - {id: 5, role: follower, position: [1.0, 1.0, 1.0], neighbors: [1, 2, 3, 4]}
+  - {id: 1, role: leader, position: [0.0, 0.0, 1.5]}
+  - {id: 2, role: leader, position: [4.0, 0.0, 1.5]}
+  - {id: 3, role: leader, position: [0.0, 4.0, 1.5]}
+  - {id: 4, role: leader, position: [4.0, 4.0, 5.0]}
+  - {id: 5, role: follower, position: [2.0, 2.0, 2.375], neighbors: [1, 2, 3, 4]}
 plan:
   waypoints:
-    - leaders: {1: [0, 0, 0], 2: [4, 0, 0], 3: [0, 4, 0], 4: [0, 0, 4]}
-    - leaders: {1: [1, 0, 0], 2: [5, 0, 0], 3: [1, 4, 0], 4: [1, 0, 4]}
+    - leaders: {1: [0, 0, 1.5], 2: [4, 0, 1.5], 3: [0, 4, 1.5], 4: [4, 4, 5]}
+    - leaders: {1: [1, 0, 1.5], 2: [5, 0, 1.5], 3: [1, 4, 1.5], 4: [5, 4, 5]}
+    - {scale: 0.9, rotate: {axis: [0, 0, 1], angle: 30}, translate: [0, 0, 0.5]}
 )");
+  EXPECT_DOUBLE_EQ(c.team.min_height_m, 0.5);  // the default
+  // The axis-angle waypoint: Q = 0.9 R_z(30 deg) about the leaders' centroid.
+  const continuum::Formation f0(c);
+  const auto a = continuum::affine_from_leaders(
+      f0.leading_simplex_reference(),
+      [&] {
+        Eigen::MatrixXd P(4, 3);
+        for (int k = 0; k < 4; ++k) P.row(k) = c.plan.waypoints[2].leaders.at(k + 1).transpose();
+        return P;
+      }());
+  const double r = 30.0 * std::numbers::pi / 180.0;
+  EXPECT_NEAR(a.Q(0, 0), 0.9 * std::cos(r), 1e-12);
+  EXPECT_NEAR(a.Q(1, 0), 0.9 * std::sin(r), 1e-12);
+  EXPECT_NEAR(a.Q(2, 2), 0.9, 1e-12);
   EXPECT_EQ(c.leader_ids().size(), 4u);
   const continuum::Formation f(c);
   double sum = 0;

@@ -30,9 +30,19 @@ const BadCase kCases[] = {
     {"degenerate_neighbor_triangle", 10, 70,
      "agents.3.neighbors: in-neighbours 3, 5, 6 of follower 4 are degenerate (collinear)"},
     {"delta_negative", 4, 10, "team.delta: must be > 0 m, found -0.1"},
-    {"dimension3_transform", 10, 7,
-     "plan.waypoints.0: transform waypoints (scale, rotate, shear) are not supported yet for "
-     "dimension 3"},
+    {"dimension3_altitude", 1, 54,
+     "team.altitude: a 3-D team takes every vehicle's height from the deformation"},
+    {"dimension3_flat_leaders", 3, 3,
+     "agents: leaders 1, 2, 3, 4 are degenerate (coplanar): they span no leading tetrahedron"},
+    {"dimension3_below_min_height", 11, 7,
+     "plan.waypoints.1: this waypoint takes agent 1 to a height where its ball grown by delta "
+     "reaches down to 0.32 m, below team.min_height 0.5 m"},
+    {"dimension3_ground_clash", 9, 7,
+     "plan.waypoints.0: agents 1 and 4 stand 0 m apart on the ground below their start "
+     "positions"},
+    {"min_height_in_2d", 1, 78, "team.min_height: applies to 3-D teams"},
+    {"rotate_axis_in_2d", 10, 15,
+     "plan.waypoints.1.rotate: a rotation about an axis needs a 3-D team"},
     {"duplicate_id", 11, 10, "agents.4.id: duplicate agent id 4 (first at "},
     {"duplicate_key", 5, 10, "team.delta: duplicate key 'delta'"},
     {"epsilon_zero", 3, 12, "team.epsilon: must be > 0 m, found 0"},

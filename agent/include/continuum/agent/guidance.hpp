@@ -27,14 +27,18 @@ struct NeighborState {
 class MissionGuidance {
  public:
   /// Throws std::invalid_argument if id is not in the team, the team is not
-  /// planar (dimension 2), or the team / plan is invalid for this agent (a
+  /// 2-D or 3-D, or the team / plan is invalid for this agent (a
   /// follower needs a valid Formation; every agent a valid PlanTrajectory).
   MissionGuidance(int id, const TeamConfig& cfg);
 
   int id() const { return id_; }
   bool is_leader() const { return leader_; }
   FollowerMode follower_mode() const { return follower_mode_; }
-  double altitude_m() const { return altitude_m_; }
+  int dimension() const { return dim_; }
+  double altitude_m() const { return altitude_m_; }  ///< 2-D flight altitude
+  /// Height the take-off climbs to: the altitude in 2-D, the plan's z at
+  /// plan time 0 in 3-D.
+  double start_height_m() const;
   double plan_duration_s() const { return plan_.duration_s(); }
   const PlanTrajectory& plan() const { return plan_; }
   /// In-neighbour -> weight w_ij (empty for a leader), from Formation.
@@ -44,13 +48,15 @@ class MissionGuidance {
   /// leader's row of the plan, a follower's Q r_i,0 + d. Feed-forward:
   /// the plan's velocity and acceleration (followers: Qdot r_i,0 + ddot, and
   /// the leaders' accelerations combined with r_i,0's barycentric weights,
-  /// which is d^2/dt^2 of Q r_i,0 + d). z is the team altitude.
+  /// which is d^2/dt^2 of Q r_i,0 + d). z is the team altitude in 2-D and
+  /// the plan's in 3-D.
   PositionSetpoint global(double tau_s) const;
 
  private:
   int id_;
   bool leader_;
   FollowerMode follower_mode_;
+  int dim_;
   double altitude_m_;
   PlanTrajectory plan_;
   int leader_row_ = -1;
@@ -73,10 +79,10 @@ class NeighborTable {
   void drop(int id);
 
   struct Local {
-    Vec2 position_m;
-    Vec2 velocity_m_s;
+    Vec3 position_m;
+    Vec3 velocity_m_s;
   };
-  /// sum_j w_ij r_j and sum_j w_ij v_j over the in-neighbours (x, y) if all of
+  /// sum_j w_ij r_j and sum_j w_ij v_j over the in-neighbours if all of
   /// them are fresh at t_s (received, and t_s - stamp <= timeout); otherwise
   /// nullopt. Each in-neighbour going stale (or never heard from) counts one
   /// event, once per episode.
