@@ -62,20 +62,17 @@ std::string ids(const std::vector<int>& v) {
 }
 
 // Vertices of the template simplex (centroid 0): the paper's triangle order in
-// 2-D (bottom left, bottom right, top); in 3-D a regular tetrahedron standing
-// on a horizontal face, apex last.
+// 2-D (bottom left, bottom right, top); in 3-D a regular tetrahedron on
+// alternate corners of a cube, two vertices low and two high, whose
+// projections onto the ground form a square: no vertex stands above the
+// centroid, where the followers are.
 Eigen::MatrixXd template_vertices(int n) {
   Eigen::MatrixXd V(n + 1, n);
-  if (n == 2) {
+  if (n == 2)
     V << -std::sqrt(3.0) / 2.0, -0.5, std::sqrt(3.0) / 2.0, -0.5, 0.0, 1.0;
-  } else {
-    const double r = std::sqrt(8.0) / 3.0;  // base circumradius for unit circumradius
-    for (int k = 0; k < 3; ++k) {
-      const double a = -std::numbers::pi / 2.0 - 2.0 * std::numbers::pi / 3.0 + 2.0 * std::numbers::pi * k / 3.0;
-      V.row(k) << r * std::cos(a), r * std::sin(a), -1.0 / 3.0;
-    }
-    V.row(3) << 0.0, 0.0, 1.0;
-  }
+  else
+    V << 1, -1, -1, -1, 1, -1, 1, 1, 1, -1, -1, 1;
+  if (n == 3) V /= std::sqrt(3.0);
   return V;
 }
 
@@ -193,7 +190,8 @@ Layout0 choose_layout(const Options& o, double ground_sep) {
   const double margin = kLeaderMarginSpacings * o.spacing_m;
   for (int reach = 2;; reach += 2) {
     std::vector<Eigen::VectorXd> c = candidates(o, reach);
-    if (static_cast<int>(c.size()) < M && reach < 64) continue;
+    const int max_reach = n == 2 ? 64 : 16;
+    if (static_cast<int>(c.size()) < M && reach < max_reach) continue;
     const auto key = [&](const Eigen::VectorXd& p) {
       double g = -std::numeric_limits<double>::infinity();
       for (int k = 0; k <= n; ++k) g = std::max(g, U.row(k).dot(p));
@@ -245,7 +243,7 @@ Layout0 choose_layout(const Options& o, double ground_sep) {
       }
       if (!clash) return L;
     }
-    if (reach >= 64)
+    if (reach >= max_reach)
       throw GenerateError("cannot place " + std::to_string(M) + " followers " +
                           num(o.spacing_m, 3) + " m apart (layout exhausted)");
   }

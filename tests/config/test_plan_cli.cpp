@@ -147,3 +147,28 @@ TEST(PlanCli, SingleVehicleIsNotApplicableAndFliesTheSquare) {
 }
 
 }  // namespace
+
+TEST(PlanCli, ThreeDimensionalTeams) {
+  const std::string dir = "'" + kSrc + "/tests/config/three_d/";
+  Result r = run("check " + dir + "regular_tetrahedron.yaml'");
+  EXPECT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_TRUE(has(r.out, "lambda_min  0.5889")) << r.out;
+  r = run("check " + dir + "rotate170.yaml' --json");
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["min_singular_value"].get<double>(), 0.0871557, 1e-6);
+  EXPECT_FALSE(j["theorem1_satisfied"].get<bool>());
+  r = run("check '" + kSrc + "/tests/config/bad/dimension3_flat_leaders.yaml'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(has(r.err, "coplanar")) << r.err;
+  r = run("check '" + kSrc + "/tests/config/bad/dimension3_below_min_height.yaml'");
+  EXPECT_EQ(r.status, 2);
+  EXPECT_TRUE(has(r.err, "below team.min_height")) << r.err;
+}
+
+TEST(PlanCli, GeneratedExamplesPassTheorem1) {
+  for (const char* f : {"team12_local.yaml", "team40.yaml", "team8_3d.yaml"}) {
+    const Result r = run("check '" + kSrc + "/config/" + f + "'");
+    EXPECT_EQ(r.status, 0) << f << "\n" << r.out << r.err;
+  }
+}

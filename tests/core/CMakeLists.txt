@@ -7,3 +7,4 @@ continuum_test(test_local_comm SOURCES test_local_comm.cpp LIBS continuum_core L
 continuum_test(test_sample_check SOURCES test_sample_check.cpp LIBS continuum_core LABELS unit)
 continuum_test(test_team_generator SOURCES test_team_generator.cpp LIBS continuum_core LABELS unit)
 continuum_test(test_generated_configs SOURCES test_generated_configs.cpp LIBS continuum_core LABELS unit)
+continuum_test(test_theorem1_3d SOURCES test_theorem1_3d.cpp LIBS continuum_core LABELS unit)
