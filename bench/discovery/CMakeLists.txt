@@ -2,4 +2,3 @@
 # multicast vs discovery server, 5/20/50 agents (Python; continuum-agent). Not a
 # test: `make bench` or build/bin/bench_discovery.
 configure_file(discovery ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/bench_discovery COPYONLY)
-configure_file(make_team ${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/bench_discovery_make_team COPYONLY)
