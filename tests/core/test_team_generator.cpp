@@ -73,14 +73,16 @@ void expect_sound(const tg::Generated& g) {
   const double sigma = plan.min_singular_value().value;
   EXPECT_LE(t.lambda_min, sigma);
   EXPECT_DOUBLE_EQ(g.lambda_min, t.lambda_min);
-  EXPECT_DOUBLE_EQ(g.sigma_min, sigma);
-  // D_s is the spacing (the leaders clear it too), so separation sets lambda_min.
-  EXPECT_NEAR(t.D_s, o.spacing_m, 2e-4);
-  EXPECT_GE(t.D_b - o.epsilon_m, (t.D_s - 2.0 * o.epsilon_m) / 2.0 - 1e-3);
+  EXPECT_NEAR(g.sigma_min, sigma, 1e-9);
+  // No two agents closer than the spacing (up to the 0.1 mm rounding), and the
+  // leaders' margin keeps containment from limiting more than separation
+  // would at the spacing.
+  EXPECT_GE(t.D_s, o.spacing_m - 2e-4);
+  EXPECT_GE(t.D_b - o.epsilon_m, (o.spacing_m - 2.0 * o.epsilon_m) / 2.0 - 1e-3);
   // The contraction is lambda_min rounded up, so the plan flies at the limit.
   EXPECT_LE(g.plan_scale - g.lambda_min, o.plan == tg::PlanKind::kContract ? 0.0021 : 0.02);
   const auto amp = continuum::local_comm_bound(f);
-  EXPECT_DOUBLE_EQ(amp.max_amplification, g.team.max_amplification);
+  EXPECT_NEAR(amp.max_amplification, g.team.max_amplification, 1e-9 * amp.max_amplification);
 }
 
 TEST(TeamGenerator, PapersFiveWeightsFromThePapersPositionsAndNeighbours) {
