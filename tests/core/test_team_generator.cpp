@@ -183,7 +183,9 @@ TEST(TeamGenerator, RotatePlanTurnsNinetyDegreesAtTheLimit) {
     EXPECT_NEAR(a.Q(1, 0), 1.0, 1e-3);
     EXPECT_NEAR(a.Q(0, 1), -1.0, 1e-3);
     EXPECT_NEAR(a.Q(0, 0), 0.0, 1e-3);
-    if (dim == 3) EXPECT_NEAR(a.Q(2, 2), 1.0, 1e-3);
+    if (dim == 3) {
+      EXPECT_NEAR(a.Q(2, 2), 1.0, 1e-3);
+    }
     // Mid-turn the team is still contracted at (close to) lambda_min.
     EXPECT_LT(g.sigma_min - g.lambda_min, 0.02);
   }
