@@ -14,17 +14,9 @@ const AgentSpec& find_agent(int id, const TeamConfig& cfg) {
   throw std::invalid_argument("agent id " + std::to_string(id) + " is not in the team");
 }
 
-Eigen::MatrixXd leader_reference(const TeamConfig& cfg, const std::vector<int>& leaders) {
-  if (leaders.empty()) throw std::invalid_argument("the team has no leader");
-  Eigen::MatrixXd P0(static_cast<Eigen::Index>(leaders.size()), cfg.team.dimension);
-  for (std::size_t k = 0; k < leaders.size(); ++k) {
-    const Eigen::VectorXd& p = find_agent(leaders[k], cfg).position_m;
-    if (p.size() != cfg.team.dimension)
-      throw std::invalid_argument("agent " + std::to_string(leaders[k]) +
-                                  ": position has the wrong size");
-    P0.row(static_cast<Eigen::Index>(k)) = p.transpose();
-  }
-  return P0;
+Eigen::MatrixXd leader_reference(const TeamConfig& cfg) {
+  if (cfg.leader_ids().empty()) throw std::invalid_argument("the team has no leader");
+  return cfg.leader_reference();
 }
 
 }  // namespace
@@ -35,7 +27,7 @@ MissionGuidance::MissionGuidance(int id, const TeamConfig& cfg)
       follower_mode_(cfg.team.follower_mode),
       dim_(cfg.team.dimension),
       altitude_m_(cfg.team.altitude_m),
-      plan_(cfg.plan, cfg.leader_ids(), leader_reference(cfg, cfg.leader_ids())) {
+      plan_(cfg.plan, cfg.leader_ids(), leader_reference(cfg)) {
   if (dim_ != 2 && dim_ != 3)
     throw std::invalid_argument("the flight stack flies 2-D or 3-D teams, not dimension " +
                                 std::to_string(dim_));
@@ -70,8 +62,7 @@ PositionSetpoint MissionGuidance::global(double tau_s) const {
   const Affine ar = plan_.affine_rate(tau_s);
   sp.position_m.head(dim_) = a.Q * r0_ + a.d;
   sp.velocity_m_s.head(dim_) = ar.Q * r0_ + ar.d;
-  sp.acceleration_m_s2.head(dim_) =
-      plan_.leader_accelerations(tau_s).transpose() * leader_weights_;
+  sp.acceleration_m_s2.head(dim_) = plan_.leader_accelerations(tau_s).transpose() * leader_weights_;
   return sp;
 }
 

@@ -17,10 +17,7 @@ std::map<int, Eigen::VectorXd> plan_start(const TeamConfig& cfg) {
   const std::vector<int> leaders = cfg.leader_ids();
   if (cfg.follower_ids().empty()) {
     // Leaders only (e.g. the single-vehicle characterisation): no Formation needed.
-    Eigen::MatrixXd P0(static_cast<Eigen::Index>(leaders.size()), cfg.team.dimension);
-    for (std::size_t i = 0; i < leaders.size(); ++i)
-      P0.row(static_cast<Eigen::Index>(i)) = cfg.agent(leaders[i]).position_m.transpose();
-    const PlanTrajectory plan(cfg.plan, leaders, P0);
+    const PlanTrajectory plan(cfg.plan, leaders, cfg.leader_reference());
     const Eigen::MatrixXd p = plan.leader_positions(0.0);
     for (std::size_t i = 0; i < leaders.size(); ++i)
       out[leaders[i]] = p.row(static_cast<Eigen::Index>(i)).transpose();
@@ -85,6 +82,10 @@ GroundGap closest_on_ground(const TeamConfig& cfg) {
       if (d < g.distance_m) g = {d, i->first, j->first};
     }
   return g;
+}
+
+double takeoff_climb_s(const TeamConfig& cfg) {
+  return Quintic::duration_for_peak_speed(max_start_height_m(cfg), cfg.control.takeoff_speed_m_s);
 }
 
 }  // namespace continuum

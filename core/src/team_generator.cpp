@@ -253,7 +253,8 @@ bool nearly_degenerate(const Eigen::MatrixXd& N) {
   const Eigen::Index n = N.cols();
   Eigen::MatrixXd E = (N.bottomRows(n).rowwise() - N.row(0)).transpose();
   const double scale = E.colwise().norm().maxCoeff();
-  return !(scale > 0.0) || std::abs(E.determinant()) < 1e-9 * std::pow(scale, static_cast<double>(n));
+  return !(scale > 0.0) ||
+         std::abs(E.determinant()) < 1e-9 * std::pow(scale, static_cast<double>(n));
 }
 
 }  // namespace
@@ -271,12 +272,13 @@ std::optional<std::vector<int>> choose_in_neighbours(
   if (static_cast<Eigen::Index>(near.size()) < n + 1) return std::nullopt;
   // The `always` agents (the leaders) go to the front of the search beyond the
   // nearest few, in distance order; the order among the rest is unchanged.
-  std::stable_partition(near.begin() + std::min<std::ptrdiff_t>(3 * n + 4, static_cast<std::ptrdiff_t>(near.size())), near.end(),
-                        [&](const auto& e) { return always.count(e.second) != 0; });
+  std::stable_partition(
+      near.begin() + std::min<std::ptrdiff_t>(3 * n + 4, static_cast<std::ptrdiff_t>(near.size())),
+      near.end(), [&](const auto& e) { return always.count(e.second) != 0; });
   // The nearest few suffice for an interior follower; a follower on the
   // team's hull needs a leader, so the widest search takes every candidate.
-  for (std::size_t K : {static_cast<std::size_t>(3 * n + 4), static_cast<std::size_t>(6 * n + 8),
-                        near.size()}) {
+  for (std::size_t K :
+       {static_cast<std::size_t>(3 * n + 4), static_cast<std::size_t>(6 * n + 8), near.size()}) {
     K = std::min(K, near.size());
     if (K > 40) K = 40;  // C(40, 4) = 91390 simplices: the most worth trying
     bool found = false;
@@ -338,22 +340,21 @@ Team complete_team(int dimension, std::vector<AgentSpec> agents, double comm_rad
     if (!nb) {
       std::string need;
       if (std::isfinite(comm_radius_m))
-        if (auto any = choose_in_neighbours(a.position_m, others,
-                                            std::numeric_limits<double>::infinity(), min_weight,
-                                            leaders)) {
+        if (auto any =
+                choose_in_neighbours(a.position_m, others, std::numeric_limits<double>::infinity(),
+                                     min_weight, leaders)) {
           double far = 0.0;
           for (int j : *any) far = std::max(far, (pos[j] - a.position_m).norm());
           need = "; the nearest admissible in-neighbours (" + ids(*any) + ") need --comm-radius " +
                  num(ceil_to(far, 0.01), 2) + " m";
         }
-      throw GenerateError("follower " + std::to_string(a.id) + " at " + vec(a.position_m) +
-                              " has no " + std::to_string(dimension + 1) +
-                              " in-neighbours within the comm radius " +
-                              (std::isfinite(comm_radius_m) ? num(comm_radius_m, 2) + " m"
-                                                            : std::string("(unlimited)")) +
-                              " whose simplex contains it with every weight >= " +
-                              num(min_weight, 3) + need,
-                          a.id);
+      throw GenerateError(
+          "follower " + std::to_string(a.id) + " at " + vec(a.position_m) + " has no " +
+              std::to_string(dimension + 1) + " in-neighbours within the comm radius " +
+              (std::isfinite(comm_radius_m) ? num(comm_radius_m, 2) + " m"
+                                            : std::string("(unlimited)")) +
+              " whose simplex contains it with every weight >= " + num(min_weight, 3) + need,
+          a.id);
     }
     a.neighbors = *nb;
   }
@@ -429,7 +430,9 @@ std::string command_line(const Options& o) {
   std::ostringstream s;
   s << "continuum-team generate --agents " << o.agents << " --dimension " << o.dimension
     << " --layout "
-    << (o.layout == Layout::kHex ? "hex" : o.layout == Layout::kGrid ? "grid" : "random");
+    << (o.layout == Layout::kHex    ? "hex"
+        : o.layout == Layout::kGrid ? "grid"
+                                    : "random");
   if (o.layout == Layout::kRandom) s << " --seed " << o.seed;
   s << " --spacing " << num(o.spacing_m, 3) << " --epsilon " << num(o.epsilon_m, 3) << " --delta "
     << num(o.delta_m, 3) << " --follower-mode "
@@ -456,8 +459,8 @@ void validate(const Options& o) {
   if (o.agents > 1000)
     throw GenerateError("--agents " + std::to_string(o.agents) +
                         ": at most 1000 (one process per agent)");
-  for (auto [v, name] : {std::pair{o.spacing_m, "--spacing"}, {o.epsilon_m, "--epsilon"},
-                         {o.delta_m, "--delta"}})
+  for (auto [v, name] :
+       {std::pair{o.spacing_m, "--spacing"}, {o.epsilon_m, "--epsilon"}, {o.delta_m, "--delta"}})
     if (!(v > 0.0) || !std::isfinite(v))
       throw GenerateError(std::string(name) + " must be > 0 and finite, found " + num(v, 4));
   if (!(o.comm_radius_m > 0.0))
@@ -470,8 +473,8 @@ void validate(const Options& o) {
   if (n == 3 && !(o.min_height_m >= 0.0))
     throw GenerateError("--min-height must be >= 0, found " + num(o.min_height_m, 4));
   if (o.spacing_m <= 2.0 * o.epsilon_m)
-    throw GenerateError("--spacing " + num(o.spacing_m, 3) + " m is not more than 2 epsilon = " +
-                        num(2.0 * o.epsilon_m, 3) +
+    throw GenerateError("--spacing " + num(o.spacing_m, 3) +
+                        " m is not more than 2 epsilon = " + num(2.0 * o.epsilon_m, 3) +
                         " m: neighbouring vehicles' balls would touch in the reference");
   if (o.spacing_m <= 2.0 * (o.epsilon_m + o.delta_m))
     throw GenerateError("--spacing " + num(o.spacing_m, 3) + " m is not more than 2 (epsilon + " +
@@ -531,26 +534,33 @@ PlanText plan_text(const Options& o, const Eigen::MatrixXd& P0, double scale) {
     txy(0) = side, txy(1) = side;
     ty(1) = side;
     const std::vector<std::pair<Eigen::VectorXd, double>> poses = {
-        {zero, 1.0}, {zero, scale}, {tx, scale}, {txy, scale}, {ty, scale}, {zero, scale}, {zero, 1.0}};
+        {zero, 1.0}, {zero, scale}, {tx, scale}, {txy, scale},
+        {ty, scale}, {zero, scale}, {zero, 1.0}};
     double T = kPaperSegment_s;
     for (std::size_t k = 1; k < poses.size(); ++k)
       T = std::max(T, segment_time(pose(P0, poses[k - 1].second, 0, poses[k - 1].first),
                                    pose(P0, poses[k].second, 0, poses[k].first)));
     y << "# The paper's flight scaled to this team: contract to the lambda_min limit, fly a\n"
-      << "# square of side " << num(side, 2) << " m (the paper's 1 m for a 4.72 m leading edge), expand.\n"
+      << "# square of side " << num(side, 2)
+      << " m (the paper's 1 m for a 4.72 m leading edge), expand.\n"
       << "# Segments last " << num(T, 2) << " s: the longest leader leg at a "
       << num(kPeakSpeed_m_s, 1) << " m/s peak speed.\n"
       << "plan:\n  segment_duration: " << num(T, 2) << "   # s\n  waypoints:\n";
-    const char* notes[] = {"the reference",       "contracted to the lambda_min limit",
-                           "first side of the square", "second side", "third side",
-                           "closes the square",    "expand back to the reference"};
+    const char* notes[] = {"the reference",
+                           "contracted to the lambda_min limit",
+                           "first side of the square",
+                           "second side",
+                           "third side",
+                           "closes the square",
+                           "expand back to the reference"};
     for (std::size_t k = 0; k < poses.size(); ++k)
       y << waypoint(poses[k].second, 0.0, poses[k].first, 0.0, notes[k]);
   } else {
     const double step = kRotate_deg / kRotateSteps;
     y << "# Contract to the lambda_min limit, turn " << num(kRotate_deg, 0)
-      << " degrees about the leading " << (n == 2 ? "triangle's" : "tetrahedron's vertical axis through its")
-      << " centroid in " << kRotateSteps << " steps of " << num(step, 1)
+      << " degrees about the leading "
+      << (n == 2 ? "triangle's" : "tetrahedron's vertical axis through its") << " centroid in "
+      << kRotateSteps << " steps of " << num(step, 1)
       << " degrees\n# (leaders fly straight chords, and a chord between rotations a apart dips "
          "sigma_min(Q) to cos(a/2)),\n# then expand. Each segment lasts what its longest leader "
          "leg needs at a "
@@ -571,8 +581,8 @@ PlanText plan_text(const Options& o, const Eigen::MatrixXd& P0, double scale) {
   return p;
 }
 
-std::string team_yaml(const Options& o, const Team& t, const std::string& cmd,
-                      const PlanText& plan, double lambda_min, double delta_max) {
+std::string team_yaml(const Options& o, const Team& t, const std::string& cmd, const PlanText& plan,
+                      double lambda_min, double delta_max) {
   const int n = o.dimension;
   std::ostringstream y;
   y << "# " << o.agents << "-agent " << n << "-D team written by\n#   " << cmd << "\n"
@@ -593,9 +603,10 @@ std::string team_yaml(const Options& o, const Team& t, const std::string& cmd,
     if (a.role == Role::kFollower) fids.push_back(a.id);
   y << "# Leaders 1.." << n + 1 << ": a regular " << (n == 2 ? "triangle" : "tetrahedron")
     << " clearing every follower by " << num(kLeaderMarginSpacings * o.spacing_m, 2)
-    << " m. Followers: " << (o.layout == Layout::kHex ? (n == 2 ? "hexagonal" : "face-centred cubic")
-                             : o.layout == Layout::kGrid ? "square"
-                                                         : "random")
+    << " m. Followers: "
+    << (o.layout == Layout::kHex    ? (n == 2 ? "hexagonal" : "face-centred cubic")
+        : o.layout == Layout::kGrid ? "square"
+                                    : "random")
     << " layout, " << num(o.spacing_m, 2) << " m apart.\n"
     << "# Each follower's " << n + 1
     << " in-neighbours contain it; the weights are computed, never written:\n"
@@ -634,7 +645,8 @@ Generated generate(const Options& o, const std::string& cmd) {
     // ball, grown by delta, clears min_height.
     double zmin = L.leaders.col(2).minCoeff();
     for (const auto& f : L.followers) zmin = std::min(zmin, f(2));
-    const double lift = ceil_to(o.min_height_m + o.epsilon_m + o.delta_m + kHeightClearance_m - zmin, 0.1);
+    const double lift =
+        ceil_to(o.min_height_m + o.epsilon_m + o.delta_m + kHeightClearance_m - zmin, 0.1);
     L.leaders.col(2).array() += lift;
     for (auto& f : L.followers) f(2) = round_to(f(2) + lift, kRound_m);
     L.leaders = L.leaders.unaryExpr([](double v) { return round_to(v, kRound_m); });
@@ -652,10 +664,10 @@ Generated generate(const Options& o, const std::string& cmd) {
     throw GenerateError("the generated reference fails Theorem 1 (delta_max " +
                         num(t1.delta_max, 4) + " m < delta " + num(o.delta_m, 4) + " m)");
   g.lambda_min = t1.lambda_min;
-  const double base = o.plan == PlanKind::kRotate
-                          ? t1.lambda_min / std::cos(kRotate_deg / kRotateSteps / 2.0 *
-                                                     std::numbers::pi / 180.0)
-                          : t1.lambda_min;
+  const double base =
+      o.plan == PlanKind::kRotate
+          ? t1.lambda_min / std::cos(kRotate_deg / kRotateSteps / 2.0 * std::numbers::pi / 180.0)
+          : t1.lambda_min;
   // Contract to lambda_min rounded up; one more thousandth per try until the
   // plan's sampled sigma_min clears lambda_min (rounding of the transforms).
   for (double s = ceil_to(base, 0.001); s <= 1.0 + 1e-9; s += 0.001) {
@@ -674,7 +686,8 @@ Generated generate(const Options& o, const std::string& cmd) {
     g.plan_scale = s;
     g.yaml = text;
     for (const auto& P : plan.segment_end_positions()) {
-      const Eigen::VectorXd sv = singular_values(affine_from_leaders(f.leading_simplex_reference(), P).Q);
+      const Eigen::VectorXd sv =
+          singular_values(affine_from_leaders(f.leading_simplex_reference(), P).Q);
       g.waypoint_sigma_min.push_back(sv(sv.size() - 1));
     }
     g.min_height_m = n == 2 ? o.altitude_m : lowest_ball(g.config).height_m;

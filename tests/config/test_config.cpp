@@ -191,13 +191,11 @@ plan:
   EXPECT_DOUBLE_EQ(c.team.min_height_m, 0.5);  // the default
   // The axis-angle waypoint: Q = 0.9 R_z(30 deg) about the leaders' centroid.
   const continuum::Formation f0(c);
-  const auto a = continuum::affine_from_leaders(
-      f0.leading_simplex_reference(),
-      [&] {
-        Eigen::MatrixXd P(4, 3);
-        for (int k = 0; k < 4; ++k) P.row(k) = c.plan.waypoints[2].leaders.at(k + 1).transpose();
-        return P;
-      }());
+  const auto a = continuum::affine_from_leaders(f0.leading_simplex_reference(), [&] {
+    Eigen::MatrixXd P(4, 3);
+    for (int k = 0; k < 4; ++k) P.row(k) = c.plan.waypoints[2].leaders.at(k + 1).transpose();
+    return P;
+  }());
   const double r = 30.0 * std::numbers::pi / 180.0;
   EXPECT_NEAR(a.Q(0, 0), 0.9 * std::cos(r), 1e-12);
   EXPECT_NEAR(a.Q(1, 0), 0.9 * std::sin(r), 1e-12);

@@ -8,3 +8,4 @@ continuum_test(test_sample_check SOURCES test_sample_check.cpp LIBS continuum_co
 continuum_test(test_team_generator SOURCES test_team_generator.cpp LIBS continuum_core LABELS unit)
 continuum_test(test_generated_configs SOURCES test_generated_configs.cpp LIBS continuum_core LABELS unit)
 continuum_test(test_theorem1_3d SOURCES test_theorem1_3d.cpp LIBS continuum_core LABELS unit)
+continuum_test(test_peer_health SOURCES test_peer_health.cpp LIBS continuum_core LABELS unit)

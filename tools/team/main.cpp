@@ -52,8 +52,9 @@ nlohmann::json report(const tg::Generated& g, const std::string& file) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  CLI::App app{"Generates continuum-deformation teams: leaders, in-neighbours, weights and a plan "
-               "that satisfies Theorem 1, as a team configuration (docs/config.md)."};
+  CLI::App app{
+      "Generates continuum-deformation teams: leaders, in-neighbours, weights and a plan "
+      "that satisfies Theorem 1, as a team configuration (docs/config.md)."};
   app.require_subcommand(1);
   tg::Options o;
   std::string out, layout = "hex", mode = "global", plan = "contract";

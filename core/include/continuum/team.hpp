@@ -38,4 +38,9 @@ struct GroundGap {
 };
 GroundGap closest_on_ground(const TeamConfig& cfg);
 
+/// Seconds the take-off climb lasts: every flight stack climbs to its start
+/// height (team.altitude in 2-D, the highest start_heights in 3-D) with a
+/// rest-to-rest quintic whose peak rate is control.takeoff_speed.
+double takeoff_climb_s(const TeamConfig& cfg);
+
 }  // namespace continuum

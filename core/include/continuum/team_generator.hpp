@@ -68,8 +68,8 @@ struct Team {
   int dimension = 2;
   std::vector<AgentSpec> agents;  ///< leaders 1..n+1, then followers in layout order
   std::map<int, std::map<int, double>> weights;
-  double min_weight = 0.0;             ///< smallest w_ij of any follower
-  double max_link_m = 0.0;             ///< longest follower-to-in-neighbour distance
+  double min_weight = 0.0;              ///< smallest w_ij of any follower
+  double max_link_m = 0.0;              ///< longest follower-to-in-neighbour distance
   std::map<int, double> amplification;  ///< local-comm bound per follower (local_comm.hpp)
   double max_amplification = 0.0;
   int depth = 0;  ///< longest shortest chain of in-neighbours from a follower to a leader
@@ -87,14 +87,14 @@ Team complete_team(int dimension, std::vector<AgentSpec> agents, double comm_rad
 struct Generated {
   Options options;
   Team team;
-  TeamConfig config;    ///< the written YAML parsed back (what every tool will load)
+  TeamConfig config;  ///< the written YAML parsed back (what every tool will load)
   double lambda_min = 0.0;
-  double sigma_min = 0.0;       ///< over the plan
+  double sigma_min = 0.0;  ///< over the plan
   double sigma_min_time_s = 0.0;
   std::vector<double> waypoint_sigma_min;  ///< sigma_min(Q) at each waypoint
-  double plan_scale = 1.0;      ///< the contraction the plan flies at
-  double min_height_m = 0.0;    ///< 3-D: lowest ball bottom over the plan (m); 2-D: altitude
-  std::string yaml;             ///< the complete, commented configuration
+  double plan_scale = 1.0;                 ///< the contraction the plan flies at
+  double min_height_m = 0.0;  ///< 3-D: lowest ball bottom over the plan (m); 2-D: altitude
+  std::string yaml;           ///< the complete, commented configuration
 };
 
 /// Generates a team. Throws GenerateError with the reason (N too small for
