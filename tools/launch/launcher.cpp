@@ -132,7 +132,8 @@ double flight_sim_time_limit_s(const Options& opt, const TeamConfig& cfg) {
     if (i > 0) plan_s += cfg.plan.segment_time_s(i);
     plan_s += w.hold_s;
   }
-  const double land_s = cfg.control.land_delay_s + cfg.team.altitude_m / cfg.control.land_speed_m_s;
+  const double land_s =
+      cfg.control.land_delay_s + max_start_height_m(cfg) / cfg.control.land_speed_m_s;
   return opt.start_at_s.value_or(default_start_at_s(cfg, opt.takeoff_at_s)) + plan_s + land_s +
          kFlightSimTimeMargin_s;
 }

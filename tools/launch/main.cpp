@@ -24,6 +24,7 @@
 #include "continuum/dds/dds.hpp"
 #include "continuum/dds/topics.hpp"
 #include "continuum/peer_health.hpp"
+#include "continuum/team.hpp"
 #include "continuumPubSubTypes.h"
 #include "launcher.hpp"
 #include "process.hpp"
@@ -389,8 +390,9 @@ void Launcher::supervise(Run& r) {
         for (const auto& a : cfg_.agents) ids.push_back(a.id);
         // From the flight altitude at the landing speed, the descent's soft
         // start, the land detector, and as much again for margin.
-        const double land_s = 2.0 * (cfg_.team.altitude_m / cfg_.control.land_speed_m_s + 0.5 +
-                                     cfg_.control.land_detect_s);
+        const double land_s =
+            2.0 * (continuum::max_start_height_m(cfg_) / cfg_.control.land_speed_m_s + 0.5 +
+                   cfg_.control.land_detect_s);
         const bool timed_out =
             cl::Clock::now() - *landing_since > std::chrono::duration<double>(land_s);
         if (r.modes.all_down(ids) || timed_out) {
