@@ -23,6 +23,9 @@ find_package(nlohmann_json 3 REQUIRED)
 find_package(GTest REQUIRED)
 find_package(fastcdr REQUIRED)
 find_package(fastrtps REQUIRED)
+# DDS Security: certificates and signed documents (OpenSSL), their XML (TinyXML-2).
+find_package(OpenSSL REQUIRED)
+find_package(tinyxml2 REQUIRED)
 find_package(benchmark QUIET)
 
 enable_testing()

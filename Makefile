@@ -9,7 +9,7 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=RelWithDebInfo
 # the network-namespace tests (ip netns) need the rest.
 BUILD_DEB_PACKAGES := cmake g++ make pkg-config libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools \
   libeigen3-dev libyaml-cpp-dev libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev \
-  libbenchmark-dev
+  libbenchmark-dev libssl-dev libtinyxml2-dev
 # clang and its runtime build the YAML loader's libFuzzer target (tests/faults).
 DEB_PACKAGES := $(BUILD_DEB_PACKAGES) python3 python3-matplotlib python3-numpy docker-compose iproute2 \
   clang libclang-rt-14-dev
@@ -58,6 +58,7 @@ bench: build
 	$(BUILD)/bin/paper_table1
 	$(BUILD)/bin/bench_discovery
 	FASTRTPS_DEFAULT_PROFILES_FILE=config/dds_localhost.xml $(BUILD)/bin/bench_liveliness
+	$(BUILD)/bin/bench_security
 
 format:
 	find core agent simulator monitor dds tools tests bench -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i

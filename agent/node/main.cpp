@@ -11,7 +11,9 @@
 
 #include "agent_node.hpp"
 #include "continuum/config.hpp"
+#include "continuum/dds/grants.hpp"
 #include "continuum/dds/profile.hpp"
+#include "continuum/dds/security.hpp"
 
 namespace {
 std::atomic<bool> g_stop{false};
@@ -61,7 +63,7 @@ int main(int argc, char** argv) {
   int domain = 0;
   continuum::agent::AgentNodeOptions opt;
   bool realtime = false;
-  std::string dds_profile, matched_file;
+  std::string dds_profile, matched_file, security;
   app.add_option("--id", id, "this vehicle's agent id (from the config)")->required();
   app.add_option("--config", config, "team configuration (YAML)")
       ->required()
@@ -70,6 +72,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--dds-profile", dds_profile,
                  "Fast DDS XML profile (default: $FASTRTPS_DEFAULT_PROFILES_FILE; docs/deploy.md)");
+  app.add_option("--security", security, continuum::dds::kSecurityHelp);
   app.add_option("--matched-file", matched_file,
                  "write a JSON line here once every in-neighbour's state topic is matched "
                  "(bench/discovery)");
@@ -108,10 +111,19 @@ int main(int argc, char** argv) {
                  config.c_str());
     return 2;
   }
+  if (!security.empty()) {
+    if (const std::string err = continuum::dds::check_identity_dir(
+            security, domain, continuum::dds::agent_identity(id));
+        !err.empty()) {
+      std::fprintf(stderr, "continuum-agent: DDS Security: %s\n", err.c_str());
+      return 2;
+    }
+  }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   try {
-    continuum::dds::Participant participant(domain, "continuum-agent-" + std::to_string(id));
+    continuum::dds::Participant participant(domain, "continuum-agent-" + std::to_string(id),
+                                            security);
     continuum::agent::AgentNode node(participant, id, cfg, opt);
     // Stopped and joined on every way out of this block, before the node goes.
     std::jthread matched;

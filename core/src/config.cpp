@@ -452,7 +452,47 @@ void emit_canonical(YAML::Emitter& e, const YAML::Node& n) {
   }
 }
 
+SecurityParams parse_security(const yaml::Node& n) {
+  n.expect_map();
+  n.allow_keys({"enabled", "pki", "protection", "domains", "validity_days", "organization"});
+  SecurityParams p;
+  p.enabled = n.get<bool>("enabled", p.enabled);
+  p.pki = n.get<std::string>("pki", p.pki);
+  if (auto c = n.optional("protection")) {
+    const std::string v = c->as<std::string>();
+    if (v == "encrypt")
+      p.protection = Protection::kEncrypt;
+    else if (v == "sign")
+      p.protection = Protection::kSign;
+    else
+      c->fail("expected encrypt or sign, found " + v);
+  }
+  if (auto c = n.optional("domains")) {
+    c->expect_sequence();
+    if (c->size() != 2) c->fail("expected [min, max]");
+    p.domain_min = c->at(0).as<int>();
+    p.domain_max = c->at(1).as<int>();
+    if (p.domain_min < 0 || p.domain_max > 232 || p.domain_min > p.domain_max)
+      c->fail("expected 0 <= min <= max <= 232, found [" + std::to_string(p.domain_min) + ", " +
+              std::to_string(p.domain_max) + "]");
+  }
+  if (auto c = n.optional("validity_days")) {
+    p.validity_days = c->as<double>();
+    if (!(p.validity_days > 0.0) || p.validity_days > 36500.0)
+      c->fail("must be a number of days in (0, 36500], found " + c->raw().Scalar());
+  }
+  if (auto c = n.optional("organization")) {
+    p.organization = c->as<std::string>();
+    // One plain RDN value: no character RFC 2253 would have to escape.
+    if (p.organization.empty() || p.organization.find_first_of(",+\"<>;=\\#/") != std::string::npos)
+      c->fail("must be a non-empty name without , + \" < > ; = \\ # /");
+  }
+  return p;
+}
+
 }  // namespace
+
+const char* to_string(Protection p) { return p == Protection::kSign ? "sign" : "encrypt"; }
 
 const AgentSpec& TeamConfig::agent(int id) const {
   for (const auto& a : agents)
@@ -508,7 +548,7 @@ double control_deadline_s(const TeamConfig& cfg, bool realtime) {
 TeamConfig parse_team_config(const yaml::Node& root) {
   root.expect_map();
   reject_duplicate_keys(root);
-  root.allow_keys({"team", "agents", "plan", "simulation", "control", "faults"});
+  root.allow_keys({"team", "agents", "plan", "simulation", "control", "faults", "security"});
   TeamConfig cfg;
   cfg.file = root.source().file;
   cfg.team = parse_team(root["team"]);
@@ -524,6 +564,8 @@ TeamConfig parse_team_config(const yaml::Node& root) {
     cfg.control = parse_control_params(*c);
   if (auto f = root.optional("faults"); f && !f->raw().IsNull())
     cfg.faults = parse_fault_params(*f);
+  if (auto s = root.optional("security"); s && !s->raw().IsNull())
+    cfg.security = parse_security(*s);
   cfg.fingerprint = fnv1a64(canonical_yaml(root));
   return cfg;
 }

@@ -4,9 +4,33 @@
 
 #include <cstdio>
 
+#include "continuum/dds/security.hpp"
+
 namespace continuum::dds {
 
-Participant::Participant(int domain_id, const std::string& name) : domain_id_(domain_id) {
+namespace {
+
+/// The DDS Security plugins and this identity's files, as Fast DDS reads them:
+/// every value a file:/// URI of an absolute path.
+void add_security(fdds::DomainParticipantQos& qos, const IdentityFiles& f) {
+  auto& props = qos.properties().properties();
+  auto uri = [](const std::string& path) { return "file://" + path; };
+  props.emplace_back("dds.sec.auth.plugin", "builtin.PKI-DH");
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_ca", uri(f.identity_ca));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.identity_certificate", uri(f.certificate));
+  props.emplace_back("dds.sec.auth.builtin.PKI-DH.private_key", uri(f.private_key));
+  props.emplace_back("dds.sec.access.plugin", "builtin.Access-Permissions");
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions_ca",
+                     uri(f.permissions_ca));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.governance", uri(f.governance));
+  props.emplace_back("dds.sec.access.builtin.Access-Permissions.permissions", uri(f.permissions));
+  props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
+}
+
+}  // namespace
+
+Participant::Participant(int domain_id, const std::string& name, const std::string& security_dir)
+    : domain_id_(domain_id) {
   if (domain_id < 0 || domain_id > 232)
     throw DdsError("DDS domain id " + std::to_string(domain_id) + " out of range 0..232");
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -15,6 +39,13 @@ Participant::Participant(int domain_id, const std::string& name) : domain_id_(do
   fdds::DomainParticipantQos qos;
   factory->get_default_participant_qos(qos);
   qos.name(name);
+  if (!security_dir.empty()) {
+    // Fast DDS says only "initialization error" about a bad file: say what it is.
+    const IdentityFiles files = identity_files(security_dir);
+    if (const std::string err = check_identity(files, domain_id, {}); !err.empty())
+      throw DdsError("DDS Security: " + err);
+    add_security(qos, files);
+  }
   participant_ = factory->create_participant(domain_id, qos);
   if (!participant_)
     throw DdsError("cannot create DDS participant on domain " + std::to_string(domain_id));

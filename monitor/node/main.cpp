@@ -15,7 +15,9 @@
 #include <vector>
 
 #include "continuum/config.hpp"
+#include "continuum/dds/grants.hpp"
 #include "continuum/dds/profile.hpp"
+#include "continuum/dds/security.hpp"
 #include "continuum/monitor/session.hpp"
 #include "monitor_node.hpp"
 
@@ -53,7 +55,7 @@ int main(int argc, char** argv) {
   bool json = false, live = false, no_live = false, no_truth = false;
   std::string ready_file;
   std::string json_file, log;
-  std::string dds_profile;
+  std::string dds_profile, security;
   double timeout_s = 0.0, truth_wait_s = 1.0;
   app.add_option("--config", config, "team configuration (YAML)")
       ->required()
@@ -62,6 +64,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", domain, "DDS domain id (0..232)")->check(CLI::Range(0, 232));
   app.add_option("--dds-profile", dds_profile,
                  "Fast DDS XML profile (default: $FASTRTPS_DEFAULT_PROFILES_FILE; docs/deploy.md)");
+  app.add_option("--security", security, continuum::dds::kSecurityHelp);
   app.add_flag("--json", json, "print the summary as one JSON object on stdout");
   app.add_option("--json-file", json_file, "also write the JSON summary to this file");
   app.add_option("--log", log,
@@ -110,6 +113,14 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "continuum-monitor: %s\n", e.what());
     return 2;
   }
+  if (!security.empty()) {
+    if (const std::string err =
+            continuum::dds::check_identity_dir(security, domain, continuum::dds::kMonitorIdentity);
+        !err.empty()) {
+      std::fprintf(stderr, "continuum-monitor: DDS Security: %s\n", err.c_str());
+      return 2;
+    }
+  }
   cm::SessionOptions opt;
   opt.source = no_truth ? cm::PositionSource::kEstimate : cm::PositionSource::kAuto;
   opt.truth_wait_s = truth_wait_s;
@@ -137,7 +148,7 @@ int main(int argc, char** argv) {
   bool interrupted = false, timed_out = false;
   std::uint64_t samples_lost = 0;  // by the DDS writers, before this monitor had them
   try {
-    cm::MonitorNode node(domain, session->evaluator().ids(), !no_truth, cfg);
+    cm::MonitorNode node(domain, session->evaluator().ids(), !no_truth, cfg, security);
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     auto last_draw = start - live_period;

@@ -8,10 +8,10 @@ namespace continuum::monitor {
 namespace cdds = continuum::dds;
 
 MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth,
-                         const TeamConfig& cfg)
+                         const TeamConfig& cfg, const std::string& security_dir)
     : confirm_(std::chrono::duration_cast<std::chrono::steady_clock::duration>(
           std::chrono::duration<double>(confirm_loss_s(cfg.faults, true)))),
-      participant_(domain, "continuum-monitor") {
+      participant_(domain, "continuum-monitor", security_dir) {
   const double state_deadline = state_deadline_s(cfg);
   // One reader per agent topic: per-vehicle topics are the design (topics.hpp).
   for (int id : ids) {

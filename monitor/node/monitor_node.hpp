@@ -32,7 +32,9 @@ class MonitorNode {
  public:
   /// subscribe_truth false: no ground-truth reader at all (--no-truth).
   /// cfg: the agents' liveliness lease and the streams' deadlines.
-  MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth, const TeamConfig& cfg);
+  /// `security_dir`: the DDS Security identity (empty: none).
+  MonitorNode(int domain, const std::vector<int>& ids, bool subscribe_truth, const TeamConfig& cfg,
+              const std::string& security_dir = {});
   MonitorNode(const MonitorNode&) = delete;
   MonitorNode& operator=(const MonitorNode&) = delete;
 

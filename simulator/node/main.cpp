@@ -7,7 +7,9 @@
 #include <nlohmann/json.hpp>
 
 #include "continuum/config.hpp"
+#include "continuum/dds/grants.hpp"
 #include "continuum/dds/profile.hpp"
+#include "continuum/dds/security.hpp"
 #include "sim_node.hpp"
 
 namespace {
@@ -31,6 +33,7 @@ int main(int argc, char** argv) {
   app.add_option("--domain", opt.domain_id, "DDS domain id")->check(CLI::Range(0, 232));
   app.add_option("--dds-profile", dds_profile,
                  "Fast DDS XML profile (default: $FASTRTPS_DEFAULT_PROFILES_FILE; docs/deploy.md)");
+  app.add_option("--security", opt.security_dir, continuum::dds::kSecurityHelp);
   app.add_flag("--realtime", opt.realtime,
                "pace ticks by the wall clock (default: lockstep); the agents need --realtime too");
   app.add_option("--max-sim-time", opt.max_sim_time_s,
@@ -63,6 +66,14 @@ int main(int argc, char** argv) {
   } catch (const continuum::yaml::ConfigError& e) {
     std::fprintf(stderr, "continuum-sim: %s\n", e.what());
     return 2;
+  }
+  if (!opt.security_dir.empty()) {
+    if (const std::string err = continuum::dds::check_identity_dir(opt.security_dir, opt.domain_id,
+                                                                   continuum::dds::kSimIdentity);
+        !err.empty()) {
+      std::fprintf(stderr, "continuum-sim: DDS Security: %s\n", err.c_str());
+      return 2;
+    }
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);

@@ -35,7 +35,7 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
     : cfg_(cfg),
       opt_(opt),
       world_(cfg.sim, initial_positions(cfg)),
-      participant_(opt.domain_id, "continuum-sim") {
+      participant_(opt.domain_id, "continuum-sim", opt.security_dir) {
   vehicles_.reserve(cfg.agents.size());
   // Every periodic stream carries a DEADLINE sized to its rate, the same on
   // both ends so that they match (the 400 Hz ones in real time only).

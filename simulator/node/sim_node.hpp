@@ -30,6 +30,7 @@ struct SimNodeOptions {
   /// Ground-truth readers (monitors, loggers) the first tick waits for: a
   /// volatile writer drops what it writes before a reader has matched.
   int truth_readers = 0;
+  std::string security_dir;  ///< this process's DDS Security identity; empty: none
 };
 
 struct SimStats {

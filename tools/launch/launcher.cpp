@@ -21,6 +21,8 @@
 #include <sstream>
 #include <thread>
 
+#include "continuum/dds/grants.hpp"
+
 namespace continuum::launch {
 
 namespace fs = std::filesystem;
@@ -73,6 +75,12 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
                "on a free port and make every process its client instead of multicast discovery");
   app.add_option("--emit-compose", o.emit_compose,
                  "write a docker-compose file for this team to FILE and exit (docs/deploy.md)");
+  app.add_flag("--secure", o.secure,
+               "DDS Security for every process: authenticated, access-controlled, encrypted "
+               "(docs/security.md); also security.enabled in the config");
+  app.add_option("--pki", o.pki,
+                 "with --secure: the team's PKI directory (continuum-pki); default: "
+                 "security.pki of the config, else one created for the run");
   app.add_flag("--mission-only", o.mission_only,
                "start nothing: send the MissionCommand once the team's readers matched and stay "
                "until SIGINT/SIGTERM (the compose file's mission service)");
@@ -99,6 +107,14 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
   if (o.mission_only && (!o.emit_compose.empty() || !o.netns.empty() || o.discovery_server)) {
     std::cerr << "continuum-launch: --mission-only starts nothing; it takes no --emit-compose, "
                  "--netns or --discovery-server\n";
+    exit_code = kExitBadInput;
+    return std::nullopt;
+  }
+  if (o.secure && o.discovery_server) {
+    // Fast DDS gained a secure discovery server in 2.10 (eProsima/Fast-DDS#3283);
+    // 2.9.1's server cannot authenticate, so secured clients never discover through it.
+    std::cerr << "continuum-launch: --secure and --discovery-server do not go together with Fast "
+                 "DDS 2.9 (no secure discovery server before 2.10; docs/security.md)\n";
     exit_code = kExitBadInput;
     return std::nullopt;
   }
@@ -246,6 +262,14 @@ bool probe_discovery_endpoint(const std::string& ns_path, std::string& address, 
   return err.empty();
 }
 
+std::string identity_of(const std::string& process_name) {
+  if (process_name == "sim") return dds::kSimIdentity;
+  if (process_name == "monitor") return dds::kMonitorIdentity;
+  if (process_name.rfind("agent ", 0) == 0)
+    return dds::agent_identity(std::stoi(process_name.substr(6)));
+  return {};
+}
+
 std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cfg,
                                         const std::string& bin_dir, int domain,
                                         const std::string& dds_profile, const RunFiles& files,
@@ -298,6 +322,11 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
   if (monitor_live) mon.output = OutputMode::kInherit;
   out.push_back(std::move(mon));
 
+  if (!dep.pki.empty())
+    for (auto& c : out)
+      if (const std::string id = identity_of(c.name); !id.empty())
+        c.argv.insert(c.argv.end(), {"--security", (fs::path(dep.pki) / id).string()});
+
   if (!opt.netns.empty()) {
     for (auto& c : out) {
       std::string role = c.name;
@@ -348,6 +377,17 @@ std::string compose_yaml(const Options& opt, const TeamConfig& cfg) {
     for (const auto& s : opt.sets) argv.insert(argv.end(), {"--set", s});
     return argv;
   };
+  // Secured: each service mounts its own identity only (never the CA keys).
+  const std::string image_pki = "/opt/continuum/pki";
+  auto identity = [&](const std::string& service) -> std::string {
+    if (!opt.secure || service == "discovery") return {};
+    return service == "mission" ? std::string(dds::kOperatorIdentity) : service;
+  };
+  auto secured = [&](std::vector<std::string> argv, const std::string& service) {
+    if (const std::string id = identity(service); !id.empty() && service != "mission")
+      argv.insert(argv.end(), {"--security", image_pki + "/" + id});
+    return argv;
+  };
   std::ostringstream y;
   auto service = [&](const std::string& name, const std::vector<std::string>& command,
                      const std::vector<std::string>& health,
@@ -358,8 +398,12 @@ std::string compose_yaml(const Options& opt, const TeamConfig& cfg) {
     y << "    command: " << flow_list(command) << "\n";
     if (opt.discovery_server && name != "discovery")
       y << "    environment:\n      ROS_DISCOVERY_SERVER: " << quoted(server_ip + ":11811") << "\n";
-    if (!in_image)
-      y << "    volumes:\n      - " << quoted(cfg_abs.string() + ":" + cfg_in + ":ro") << "\n";
+    const std::string id = identity(name);
+    if (!in_image || !id.empty()) y << "    volumes:\n";
+    if (!in_image) y << "      - " << quoted(cfg_abs.string() + ":" + cfg_in + ":ro") << "\n";
+    if (!id.empty())
+      y << "      - "
+        << quoted((fs::path(opt.pki) / id).string() + ":" + image_pki + "/" + id + ":ro") << "\n";
     if (name == "discovery")
       y << "    networks:\n      team:\n        ipv4_address: " << server_ip << "\n";
     else
@@ -378,7 +422,8 @@ std::string compose_yaml(const Options& opt, const TeamConfig& cfg) {
   y << "# docker-compose file for the team of " << config_arg << " (" << cfg.agents.size()
     << " agents), written by\n"
     << "#   continuum-launch " << config_arg << " --emit-compose FILE"
-    << (opt.discovery_server ? " --discovery-server" : "");
+    << (opt.discovery_server ? " --discovery-server" : "")
+    << (opt.secure ? " --secure --pki " + opt.pki : std::string());
   for (const auto& s : opt.sets) y << " --set " << s;
   y << "\n# Regenerate it rather than editing it (docs/deploy.md). Build the image first,\n"
     << "# from the repository root:\n"
@@ -397,19 +442,22 @@ std::string compose_yaml(const Options& opt, const TeamConfig& cfg) {
             "    environment:\n      FASTRTPS_DEFAULT_PROFILES_FILE: " + quoted(profile) +
                 "\n    stop_signal: SIGINT  # SIGTERM would kill it without its shutdown\n");
   }
-  service("sim", args({"continuum-sim", "--truth-readers", "1"}), alive, base);
+  service("sim", secured(args({"continuum-sim", "--truth-readers", "1"}), "sim"), alive, base);
   std::vector<std::pair<std::string, std::string>> team = base;
   team.emplace_back("sim", "service_started");
   for (const auto& a : cfg.agents) {
     const std::string id = std::to_string(a.id);
     // Healthy once it has matched its in-neighbours' state topics.
     service("agent" + id,
-            args({"continuum-agent", "--id", id, "--matched-file", "/tmp/matched.json"}),
+            secured(args({"continuum-agent", "--id", id, "--matched-file", "/tmp/matched.json"}),
+                    "agent" + id),
             {"CMD", "test", "-f", "/tmp/matched.json"}, base);
     team.emplace_back("agent" + id, "service_started");
   }
   service("monitor",
-          args({"continuum-monitor", "--no-live", "--json", "--ready-file", "/tmp/monitor.ready"}),
+          secured(args({"continuum-monitor", "--no-live", "--json", "--ready-file",
+                        "/tmp/monitor.ready"}),
+                  "monitor"),
           {"CMD", "test", "-f", "/tmp/monitor.ready"}, team);
   // The MissionCommand goes out once the monitor has matched the team, as
   // continuum-launch does; it must not end before the monitor (up
@@ -417,6 +465,7 @@ std::string compose_yaml(const Options& opt, const TeamConfig& cfg) {
   std::vector<std::string> mission{"continuum-launch", cfg_in, "--mission-only", "--domain", domain,
                                    "--dds-profile",    profile};
   for (const auto& s : opt.sets) mission.insert(mission.end(), {"--set", s});
+  if (opt.secure) mission.insert(mission.end(), {"--secure", "--pki", image_pki});
   service("mission", mission, alive, {{"monitor", "service_healthy"}});
   y << "networks:\n  team:\n    driver: bridge\n";
   if (opt.discovery_server) y << "    ipam:\n      config:\n        - subnet: " << subnet << "\n";

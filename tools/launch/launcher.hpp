@@ -47,6 +47,10 @@ struct Options {
   std::string emit_compose;
   /// --mission-only: only send the MissionCommand, once the team has matched (compose).
   bool mission_only = false;
+  /// --secure: DDS Security for every process (also security.enabled in the config).
+  bool secure = false;
+  /// --pki DIR: the team's PKI (continuum-pki); empty: security.pki, else one made for the run.
+  std::string pki;
 };
 
 /// Parses argv with CLI11. Returns nullopt and sets `exit_code` when the program
@@ -87,7 +91,13 @@ struct Deployment {
   std::string discovery_exe;      ///< fast-discovery-server, with --discovery-server
   std::string discovery_address;  ///< where it listens (IPv4)
   int discovery_port = 0;
+  /// Secured: the PKI directory; each process gets --security PKI/<identity>.
+  std::string pki;
 };
+
+/// The DDS Security identity of a spawned process by its name ("sim",
+/// "agent 3", "monitor"; empty for one without, the discovery server).
+std::string identity_of(const std::string& process_name);
 
 /// The role names of the network namespaces (PREFIX-<role>): sim, agent<ID>,
 /// monitor, discovery (with --discovery-server) and launch (this program).

@@ -22,9 +22,12 @@
 
 #include "continuum/config.hpp"
 #include "continuum/dds/dds.hpp"
+#include "continuum/dds/grants.hpp"
+#include "continuum/dds/security.hpp"
 #include "continuum/dds/topics.hpp"
 #include "continuumPubSubTypes.h"
 #include "launcher.hpp"
+#include "pki.hpp"
 #include "process.hpp"
 
 namespace cdds = continuum::dds;
@@ -81,6 +84,12 @@ continuum::msg::MissionCommand mission_command(const continuum::TeamConfig& cfg,
 // --mission-only (the compose file's mission service): the MissionCommand once
 // every process of the team has matched it, then stay, because it is latched
 // (transient local) for a process that restarts, until SIGINT / SIGTERM.
+// The launcher's own identity in a secured team: the operator's, the only one
+// allowed to publish the MissionCommand.
+std::string operator_dir(const std::string& pki) {
+  return pki.empty() ? std::string() : (fs::path(pki) / cdds::kOperatorIdentity).string();
+}
+
 int mission_only(const cl::Options& opt, const continuum::TeamConfig& cfg,
                  cl::SignalWatch& signals) {
   const int domain = opt.domain.value_or(0);
@@ -95,7 +104,7 @@ int mission_only(const cl::Options& opt, const continuum::TeamConfig& cfg,
     return std::any_of(sigs.begin(), sigs.end(), is_interrupt);
   };
   try {
-    cdds::Participant participant(domain, "continuum-launch");
+    cdds::Participant participant(domain, "continuum-launch", operator_dir(opt.pki));
     MissionWriter writer(participant, cdds::topics::mission(), cdds::Qos::kLatched);
     say("domain " + std::to_string(domain) + ": waiting for the team's " +
         std::to_string(expected) + " readers of the MissionCommand");
@@ -285,7 +294,8 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
   continuum::msg::MissionCommand cmd;
   if (failure.empty() && !ended_early) {
     try {
-      participant = std::make_unique<cdds::Participant>(domain, "continuum-launch");
+      participant =
+          std::make_unique<cdds::Participant>(domain, "continuum-launch", operator_dir(dep.pki));
       writer = std::make_unique<MissionWriter>(*participant, cdds::topics::mission(),
                                                cdds::Qos::kLatched);
       // Transient local covers late joiners, but waiting for the team's readers
@@ -495,7 +505,7 @@ int main(int argc, char** argv) {
   std::signal(SIGPIPE, SIG_IGN);  // a closed stdout must not kill us before the teardown
 
   int exit_code = 0;
-  const auto opt = cl::parse_options(argc, argv, exit_code);
+  auto opt = cl::parse_options(argc, argv, exit_code);
   if (!opt) return exit_code;
 
   continuum::TeamConfig cfg;
@@ -505,6 +515,41 @@ int main(int argc, char** argv) {
     std::cerr << e.what() << "\n";
     return cl::kExitBadInput;
   }
+
+  // Secured: the team's PKI, from --pki or the config, else made for the run
+  // (next to the compose file with --emit-compose, where the containers mount it).
+  cl::Options secured = *opt;
+  secured.secure = opt->secure || cfg.security.enabled;
+  if (!opt->pki.empty() && !secured.secure) {
+    std::cerr << "continuum-launch: --pki " << opt->pki
+              << " without --secure (or security.enabled in the config)\n";
+    return cl::kExitBadInput;
+  }
+  if (secured.secure && opt->discovery_server) {
+    std::cerr << "continuum-launch: security.enabled and --discovery-server do not go together "
+                 "with Fast DDS 2.9 (no secure discovery server before 2.10; docs/security.md)\n";
+    return cl::kExitBadInput;
+  }
+  if (secured.secure && secured.pki.empty()) secured.pki = cfg.security.pki;
+  std::optional<cl::TempDir> run_pki;
+  if (secured.secure && secured.pki.empty()) {
+    try {
+      if (!opt->emit_compose.empty()) {
+        secured.pki = fs::absolute(opt->emit_compose).string() + ".pki";
+        std::error_code ec;
+        if (!fs::exists(secured.pki, ec)) continuum::pki::create_pki(cfg, {secured.pki, false, {}});
+      } else {
+        run_pki.emplace("continuum-pki");
+        secured.pki = run_pki->path() + "/pki";
+        continuum::pki::create_pki(cfg, {secured.pki, false, {}});
+      }
+    } catch (const std::exception& e) {
+      std::cerr << "continuum-launch: PKI: " << e.what() << "\n";
+      return cl::kExitFailure;
+    }
+  }
+  if (secured.secure) secured.pki = fs::absolute(secured.pki).string();
+  opt = secured;
 
   if (!opt->emit_compose.empty()) {
     std::ofstream out(opt->emit_compose);
@@ -542,7 +587,29 @@ int main(int argc, char** argv) {
   }
   // Our own participant reads it too.
   ::setenv("FASTRTPS_DEFAULT_PROFILES_FILE", profile.c_str(), 1);
-  if (opt->mission_only) return mission_only(*opt, cfg, *signals);
+  // Every identity of the team, before anything starts: a bad file is a reason
+  // here (exit 2), not a child that dies with Fast DDS's "initialization error".
+  auto check_pki = [&](int domain) {
+    if (!opt->secure) return std::string();
+    std::vector<std::string> ids{cdds::kOperatorIdentity};
+    if (!opt->mission_only) {
+      ids.insert(ids.end(), {cdds::kSimIdentity, cdds::kMonitorIdentity});
+      for (const auto& a : cfg.agents) ids.push_back(cdds::agent_identity(a.id));
+    }
+    for (const auto& id : ids)
+      if (std::string err =
+              cdds::check_identity_dir((fs::path(opt->pki) / id).string(), domain, id);
+          !err.empty())
+        return "DDS Security: " + err;
+    return std::string();
+  };
+  if (opt->mission_only) {
+    if (const std::string err = check_pki(opt->domain.value_or(0)); !err.empty()) {
+      std::cerr << "continuum-launch: " << err << "\n";
+      return cl::kExitBadInput;
+    }
+    return mission_only(*opt, cfg, *signals);
+  }
 
   cl::Deployment dep;
   if (!opt->netns.empty()) {
@@ -612,6 +679,11 @@ int main(int argc, char** argv) {
     return cl::kExitFailure;
   }
 
+  if (const std::string err = check_pki(lock->id()); !err.empty()) {
+    std::cerr << "continuum-launch: " << err << "\n";
+    return cl::kExitBadInput;
+  }
+  dep.pki = opt->secure ? opt->pki : std::string();
   try {
     Launcher launcher(*opt, std::move(cfg), *signals);
     return launcher.run(lock->id(), bin_dir, profile.string(), dep);

@@ -56,6 +56,25 @@ struct PlanSpec {
   std::vector<PlanWaypoint> waypoints;  ///< first one is where the flight starts
 };
 
+/// What DDS Security protects each sample with (governance data_protection_kind).
+enum class Protection {
+  kEncrypt,  ///< AES-GCM: nobody without the team's keys reads or forges a sample
+  kSign,     ///< AES-GMAC: readable on the wire, but nobody can forge or alter one
+};
+
+/// The `security` section (docs/security.md): DDS Security for the team's processes.
+struct SecurityParams {
+  bool enabled = false;  ///< key enabled: continuum-launch runs secured, as with --secure
+  /// key pki: the team's PKI directory (continuum-pki); empty: continuum-launch
+  /// creates one for the run. Relative to the current directory.
+  std::string pki;
+  Protection protection = Protection::kEncrypt;  ///< key protection: encrypt | sign
+  int domain_min = 0;  ///< key domains: [min, max], the DDS domains the governance admits
+  int domain_max = 232;
+  double validity_days = 365.0;  ///< key validity_days: lifetime of certificates and grants
+  std::string organization = "Continuum";  ///< key organization: O= of every subject
+};
+
 struct TeamConfig {
   std::string file;
   TeamSpec team;
@@ -63,7 +82,8 @@ struct TeamConfig {
   PlanSpec plan;
   SimulationParams sim;
   ControlParams control;
-  FaultParams faults;  ///< the `faults` section: what receivers reject (docs/reliability.md)
+  FaultParams faults;       ///< the `faults` section: what receivers reject (docs/reliability.md)
+  SecurityParams security;  ///< the `security` section (docs/security.md)
   /// Hash of the canonical (post-override) configuration; teammates compare it.
   std::uint64_t fingerprint = 0;
 
@@ -74,6 +94,8 @@ struct TeamConfig {
   /// to which the formation checks (weights, Theorem 1) do not apply.
   bool single_vehicle() const;
 };
+
+const char* to_string(Protection p);  ///< "encrypt" / "sign"
 
 /// Loads, applies `--set` overrides, validates. Throws yaml::ConfigError.
 TeamConfig load_team_config(const std::string& file,

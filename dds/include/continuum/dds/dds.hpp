@@ -48,7 +48,10 @@ enum class Qos {
 /// The process's single DomainParticipant (the design's "one per process").
 class Participant {
  public:
-  Participant(int domain_id, const std::string& name);
+  /// `security_dir`: this process's identity directory (continuum-pki,
+  /// security.hpp), checked first (DdsError with the file and the reason);
+  /// empty: no DDS Security.
+  Participant(int domain_id, const std::string& name, const std::string& security_dir = {});
   ~Participant();
   Participant(const Participant&) = delete;
   Participant& operator=(const Participant&) = delete;

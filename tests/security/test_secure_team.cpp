@@ -1,0 +1,269 @@
+// DDS Security end to end: the secured team flies as the unsecured one does,
+// intruders get nothing in and nothing out, an identity writes only its own
+// topics, a monitor that rejoins is authenticated again, and every bad input
+// is refused before anything starts.
+#include <gtest/gtest.h>
+#include <signal.h>
+
+#include <atomic>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <thread>
+
+#include "../e2e/run.hpp"
+#include "../faults/live_run.hpp"
+#include "continuum/dds/dds.hpp"
+#include "continuum/dds/security.hpp"
+#include "continuum/dds/topics.hpp"
+#include "continuumPubSubTypes.h"
+#include "fixture.hpp"
+
+namespace fs = std::filesystem;
+namespace cdds = continuum::dds;
+namespace msg = continuum::msg;
+namespace topics = continuum::dds::topics;
+using continuum::faults_test::LiveRun;
+using continuum::security_test::bin;
+using continuum::security_test::src;
+using continuum::security_test::TeamPki;
+using continuum::test::run;
+using nlohmann::json;
+using ::testing::HasSubstr;
+
+namespace {
+
+using StateWriter = cdds::Writer<msg::AgentState, msg::AgentStatePubSubType>;
+using CommandWriter = cdds::Writer<msg::MotorCommand, msg::MotorCommandPubSubType>;
+using MissionWriter = cdds::Writer<msg::MissionCommand, msg::MissionCommandPubSubType>;
+
+/// The flight's own figures (the paper-config baseline's): verdict, sigma_min,
+/// end time, each constraint's margin and each agent's deviations.
+json figures(const json& j) {
+  const json& m = j["monitor"];
+  json out = {{"held", m["held"]},
+              {"min_singular_value", m["min_singular_value"]},
+              {"sim_time_s", j["sim_time_s"]}};
+  for (const auto& [name, c] : m["constraints"].items())
+    out["constraint." + name] = {c["held"], c["worst_margin_m"]};
+  for (const auto& [id, a] : j["agents"].items())
+    for (const char* k : {"local_deviation", "global_deviation"})
+      out["agent." + id + "." + k] = a[k];
+  return out;
+}
+
+/// The DDS domain the launcher picked, from its children's --domain.
+int launched_domain(const LiveRun& r, double timeout_s = 20.0) {
+  const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < end) {
+    std::ifstream in("/proc/" + std::to_string(r.pid()) + "/task/" + std::to_string(r.pid()) +
+                     "/children");
+    pid_t c = 0;
+    while (in >> c) {
+      std::ifstream cl("/proc/" + std::to_string(c) + "/cmdline");
+      std::stringstream ss;
+      ss << cl.rdbuf();
+      std::vector<std::string> args;
+      for (std::string a; std::getline(ss, a, '\0');) args.push_back(a);
+      for (std::size_t i = 0; i + 1 < args.size(); ++i)
+        if (args[i] == "--domain") return std::stoi(args[i + 1]);
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return -1;
+}
+
+/// A participant on the team's domain that reads every topic of the team and
+/// writes forged states and commands (and the mission) as long as it lives.
+class Intruder {
+ public:
+  Intruder(int domain, const std::string& name, const std::string& security,
+           const continuum::TeamConfig& cfg, bool forge_mission)
+      : p_(domain, name, security) {
+    for (const auto& a : cfg.agents) {
+      read<msg::AgentState, msg::AgentStatePubSubType>(topics::state(a.id), cdds::Qos::kLossless);
+      read<msg::SensorFrame, msg::SensorFramePubSubType>(topics::sensors(a.id), cdds::Qos::kStream);
+      read<msg::MotorCommand, msg::MotorCommandPubSubType>(topics::command(a.id),
+                                                           cdds::Qos::kStream);
+    }
+    read<msg::GroundTruth, msg::GroundTruthPubSubType>(topics::ground_truth(),
+                                                       cdds::Qos::kLossless);
+    read<msg::MissionCommand, msg::MissionCommandPubSubType>(topics::mission(),
+                                                             cdds::Qos::kLatched);
+    // Leader 1 is an in-neighbour of the followers; 1's commands drive vehicle 1.
+    state_ = std::make_unique<StateWriter>(p_, topics::state(1), cdds::Qos::kLossless);
+    command_ = std::make_unique<CommandWriter>(p_, topics::command(1), cdds::Qos::kStream);
+    if (forge_mission)
+      mission_ = std::make_unique<MissionWriter>(p_, topics::mission(), cdds::Qos::kLatched);
+    forger_ = std::jthread([this](std::stop_token stop) {
+      msg::AgentState s;
+      s.id(1);
+      s.position_m().z(9.0);
+      msg::MotorCommand c;
+      c.id(1);
+      c.throttle({1.0, 1.0, 1.0, 1.0});
+      msg::MissionCommand m;
+      m.seq(99);
+      m.land_now(true);
+      for (std::uint64_t k = 0; !stop.stop_requested(); ++k) {
+        s.tick(k);
+        c.tick(k);
+        state_->write(s);
+        command_->write(c);
+        if (mission_ && k % 50 == 0) mission_->write(m);
+        std::this_thread::sleep_for(std::chrono::milliseconds(5));
+      }
+    });
+  }
+  ~Intruder() { forger_ = {}; }
+  std::uint64_t received() const { return received_.load(); }
+  /// Every endpoint's matched peers: none may ever have matched it.
+  int matched() const {
+    int n = state_->matched() + command_->matched() + (mission_ ? mission_->matched() : 0);
+    for (const auto& m : matched_) n += m();
+    return n;
+  }
+
+ private:
+  template <class T, class PubSubType>
+  void read(const std::string& topic, cdds::Qos qos) {
+    auto r = std::make_shared<cdds::Reader<T, PubSubType>>(
+        p_, topic, qos, [this](const T&) { received_.fetch_add(1); });
+    matched_.push_back([r] { return r->matched(); });
+    readers_.push_back(r);
+  }
+
+  cdds::Participant p_;
+  std::atomic<std::uint64_t> received_{0};
+  std::vector<std::function<int()>> matched_;
+  std::vector<std::shared_ptr<void>> readers_;
+  std::unique_ptr<StateWriter> state_;
+  std::unique_ptr<CommandWriter> command_;
+  std::unique_ptr<MissionWriter> mission_;
+  std::jthread forger_;
+};
+
+std::vector<std::string> launch_args(const std::string& config) {
+  return {bin("continuum-launch"), src(config), "--json", "--no-monitor-live"};
+}
+
+// The paper's local-mode team (followers fly on their in-neighbours' states):
+// secured, with two intruders forging leader 1's state and command all along,
+// its lockstep figures are the unsecured run's, and no intruder endpoint ever
+// matched or received anything.
+TEST(SecureTeam, LockstepFlightEqualsUnsecuredWhileIntrudersGetNothing) {
+  const std::string config = "config/five_agent_local_wind.yaml";
+  const auto plain = run(launch_args(config), 300);
+  ASSERT_EQ(plain.status, 0) << plain.err;
+
+  TeamPki team(config), others(config);
+  // The other team's "agent1" grants itself every topic: its own CA signs what it likes.
+  const std::string forged = others.file("agent1", cdds::kPermissionsFile);
+  fs::remove(forged);
+  continuum::pki::sign_document(
+      continuum::pki::permissions_xml({"agent1", {"*"}, {"*"}}, "CN=agent1,O=Continuum",
+                                      others.cfg.security, others.made.not_before,
+                                      others.made.not_after),
+      others.made.permissions_ca, continuum::pki::ca_key_file(others.made.permissions_ca), forged);
+  auto args = launch_args(config);
+  args.insert(args.end(), {"--secure", "--pki", team.made.dir});
+  LiveRun secured(args);
+  const int domain = launched_domain(secured);
+  ASSERT_GE(domain, 0) << secured.err();
+  std::optional<Intruder> other_ca, unsecured;
+  other_ca.emplace(domain, "intruder-other-ca", others.identity("agent1"), team.cfg, false);
+  unsecured.emplace(domain, "intruder-unsecured", "", team.cfg, true);
+  ASSERT_EQ(secured.finish(300), 0) << secured.err();
+  EXPECT_EQ(other_ca->received(), 0u);
+  EXPECT_EQ(unsecured->received(), 0u);
+  EXPECT_EQ(other_ca->matched(), 0);
+  EXPECT_EQ(unsecured->matched(), 0);
+  const json a = json::parse(plain.out), b = json::parse(secured.out());
+  EXPECT_EQ(figures(b), figures(a));
+  EXPECT_TRUE(b["monitor"]["held"].get<bool>());
+}
+
+// Agent 2's identity: its own topics yes; agent 1's, and the mission, no.
+TEST(SecureTeam, AnIdentityWritesOnlyItsOwnTopics) {
+  TeamPki team;
+  auto lock = continuum::launch::DomainLock::acquire_any(static_cast<std::uint64_t>(::getpid()));
+  ASSERT_TRUE(lock);
+  cdds::Participant p(lock->id(), "agent2-identity", team.identity("agent2"));
+  EXPECT_NO_THROW(StateWriter(p, topics::state(2), cdds::Qos::kLossless));
+  EXPECT_NO_THROW(CommandWriter(p, topics::command(2), cdds::Qos::kStream));
+  EXPECT_THROW(StateWriter(p, topics::state(1), cdds::Qos::kLossless), cdds::DdsError);
+  EXPECT_THROW(CommandWriter(p, topics::command(1), cdds::Qos::kStream), cdds::DdsError);
+  EXPECT_THROW(MissionWriter(p, topics::mission(), cdds::Qos::kLatched), cdds::DdsError);
+  // Nor read another vehicle's sensors.
+  EXPECT_THROW((cdds::Reader<msg::SensorFrame, msg::SensorFramePubSubType>(
+                   p, topics::sensors(1), cdds::Qos::kStream, [](const msg::SensorFrame&) {})),
+               cdds::DdsError);
+}
+
+// A monitor that joins a secured real-time flight, several times over, is
+// authenticated each time and receives every agent's states.
+TEST(SecureTeam, MonitorRejoiningARealTimeFlightIsServedEachTime) {
+  TeamPki team;
+  auto args = launch_args("config/five_agent.yaml");
+  args.insert(args.end(), {"--realtime", "--secure", "--pki", team.made.dir});
+  LiveRun flight(args);
+  ASSERT_TRUE(flight.wait_line("continuum-launch: domain ", 60)) << flight.err();
+  const int domain = launched_domain(flight);
+  for (int k = 0; k < 3; ++k) {
+    const auto r = run({bin("continuum-monitor"), "--config", src("config/five_agent.yaml"),
+                        "--domain", std::to_string(domain), "--security", team.identity("monitor"),
+                        "--no-live", "--json", "--no-truth", "--timeout", "4"},
+                       30);
+    ASSERT_FALSE(r.out.empty()) << "rejoin " << k << ": " << r.err;
+    const json j = json::parse(r.out);
+    EXPECT_GT(j["samples_seen"].get<long>(), 0) << "rejoin " << k;
+    for (const auto& [id, a] : j["agents"].items())
+      EXPECT_FALSE(a["last_mode"].is_null()) << "rejoin " << k << ": no state of agent " << id;
+  }
+  ::kill(flight.pid(), SIGINT);
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ::kill(flight.pid(), SIGINT);
+  flight.finish(60);
+}
+
+// Bad input: exit 2 with the file and the reason, before any process starts.
+TEST(SecureTeam, BadInputIsRefusedBeforeAnythingStarts) {
+  TeamPki team("config/five_agent.yaml", {"security.domains=[10, 20]"});
+  const std::string perm = team.file("monitor", cdds::kPermissionsFile);
+  fs::remove(perm);
+  auto args = launch_args("config/five_agent.yaml");
+  args.insert(args.end(), {"--secure", "--pki", team.made.dir, "--domain", "15"});
+  auto r = run(args, 60);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr(perm + ": missing"));
+  fs::copy_file(team.file("sim", cdds::kPermissionsFile), perm);
+  r = run(args, 60);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr(perm + ": no grant for CN=monitor,O=Continuum"));
+  args.back() = "5";
+  r = run(args, 60);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("domain 5 is outside its domains (10..20)"));
+  r = run({bin("continuum-launch"), src("config/five_agent.yaml"), "--pki", team.made.dir}, 60);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_THAT(r.err, HasSubstr("without --secure"));
+  // Each node checks its own identity the same way.
+  for (const std::vector<std::string>& node :
+       {std::vector<std::string>{bin("continuum-agent"), "--id", "3"},
+        std::vector<std::string>{bin("continuum-sim")},
+        std::vector<std::string>{bin("continuum-monitor"), "--no-live"}}) {
+    auto a = node;
+    a.insert(a.end(), {"--config", src("config/five_agent.yaml"), "--domain", "12", "--security",
+                       team.identity("agent1")});
+    r = run(a, 30);
+    EXPECT_EQ(r.status, 2) << a[0];
+    EXPECT_THAT(r.err, HasSubstr(team.file("agent1", cdds::kCertificateFile) +
+                                 ": subject CN=agent1,O=Continuum is not the identity of"))
+        << a[0];
+  }
+  // And the participant itself, for any other program.
+  EXPECT_THROW(cdds::Participant(12, "x", team.made.dir + "/nobody"), cdds::DdsError);
+}
+
+}  // namespace
