@@ -2,7 +2,9 @@
 # secured team end to end over real DDS (serial: real-time and lockstep runs
 # starve each other on a 2-core machine).
 continuum_test(test_security_pki SOURCES test_pki.cpp ../e2e/run.cpp
-  LIBS continuum_pkilib continuum_launchlib nlohmann_json::nlohmann_json LABELS unit security)
+  LIBS continuum_pkilib continuum_launchlib yaml-cpp nlohmann_json::nlohmann_json
+  LABELS integration security)
+add_dependencies(test_security_pki continuum-launch)
 add_dependencies(test_security_pki continuum-pki)
 target_include_directories(test_security_pki PRIVATE ${PROJECT_SOURCE_DIR}/tools/launch)
 continuum_test(test_security_team SOURCES test_secure_team.cpp ../e2e/run.cpp

@@ -1,7 +1,9 @@
 // continuum-pki's PKI and the checks every node runs on --security DIR before
 // it creates its participant (no DDS here).
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
+#include <yaml-cpp/yaml.h>
 #include <algorithm>
 #include <filesystem>
 #include <fstream>
@@ -249,6 +251,40 @@ TEST(PkiCli, HelpJsonAndBadInput) {
   EXPECT_EQ(r.status, 2);
   EXPECT_THAT(r.err, HasSubstr("expected encrypt or sign"));
   EXPECT_EQ(run({exe, "/nonexistent.yaml", "--out", tmp.path() + "/y"}).status, 2);
+}
+
+}  // namespace
+
+namespace {
+
+// --emit-compose --secure: every service mounts its own identity, read only, and no CA key.
+TEST(SecureCompose, EachServiceMountsItsOwnIdentityOnly) {
+  using continuum::test::run;
+  continuum::launch::TempDir tmp("continuum-compose-pki");
+  const std::string file = tmp.path() + "/team.yml";
+  const auto r = run({continuum::security_test::bin("continuum-launch"),
+                      src("config/five_agent.yaml"), "--emit-compose", file, "--secure"});
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(file + ".pki/ca/identity_ca.key.pem"));
+  const YAML::Node y = YAML::LoadFile(file);
+  int services = 0;
+  for (const auto& s : y["services"]) {
+    const std::string name = s.first.as<std::string>();
+    const std::string id = name == "mission" ? "operator" : name;
+    std::vector<std::string> pki_mounts;
+    for (const auto& v : s.second["volumes"])
+      if (v.as<std::string>().find("/opt/continuum/pki") != std::string::npos)
+        pki_mounts.push_back(v.as<std::string>());
+    ASSERT_EQ(pki_mounts.size(), 1u) << name;
+    EXPECT_EQ(pki_mounts[0], file + ".pki/" + id + ":/opt/continuum/pki/" + id + ":ro");
+    std::vector<std::string> cmd;
+    for (const auto& c : s.second["command"]) cmd.push_back(c.as<std::string>());
+    const auto at = std::find(cmd.begin(), cmd.end(), name == "mission" ? "--pki" : "--security");
+    ASSERT_NE(at, cmd.end()) << name;
+    EXPECT_EQ(*(at + 1), name == "mission" ? "/opt/continuum/pki" : "/opt/continuum/pki/" + id);
+    ++services;
+  }
+  EXPECT_EQ(services, 8);  // sim, five agents, monitor, mission
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 // intruders get nothing in and nothing out, an identity writes only its own
 // topics, a monitor that rejoins is authenticated again, and every bad input
 // is refused before anything starts.
+#include <gmock/gmock.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 
