@@ -35,7 +35,7 @@ std::vector<std::string> roles(bool discovery) {
 }
 
 // Flies config/five_agent.yaml across the namespaces; returns the launcher's JSON.
-json fly(const TestNetwork& net, bool discovery) {
+json fly(const TestNetwork& net, bool discovery, const std::vector<std::string>& extra = {}) {
   std::vector<std::string> argv{bin("continuum-launch"),
                                 source("config/five_agent.yaml"),
                                 "--json",
@@ -46,6 +46,7 @@ json fly(const TestNetwork& net, bool discovery) {
                                 "--timeout",
                                 "300"};
   if (discovery) argv.push_back("--discovery-server");
+  argv.insert(argv.end(), extra.begin(), extra.end());
   const auto r = run(argv, 400);
   const std::string tail = r.err.substr(r.err.size() > 6000 ? r.err.size() - 6000 : 0);
   EXPECT_EQ(r.status, 0) << tail;
@@ -87,6 +88,14 @@ class MultiHost : public ::testing::Test {
 TEST_F(MultiHost, FiveAgentFlightOverUdpMulticastDiscovery) {
   TestNetwork net(roles(false), true);
   const json j = fly(net, false);
+  expect_held_with_traffic(j, net);
+}
+
+// DDS Security across the namespaces: authenticated, access-controlled and
+// encrypted over UDP (a PKI made by the launcher for the run; docs/security.md).
+TEST_F(MultiHost, FiveAgentSecuredFlightOverUdp) {
+  TestNetwork net(roles(false), true);
+  const json j = fly(net, false, {"--secure"});
   expect_held_with_traffic(j, net);
 }
 

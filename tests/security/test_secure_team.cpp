@@ -102,7 +102,6 @@ class Intruder {
       s.id(1);
       s.position_m().z(9.0);
       msg::MotorCommand c;
-      c.id(1);
       c.throttle({1.0, 1.0, 1.0, 1.0});
       msg::MissionCommand m;
       m.seq(99);
