@@ -1,5 +1,7 @@
 #include "continuum/dds/security.hpp"
 
+#include "continuum/dds/openssl.hpp"
+
 #include <openssl/bio.h>
 #include <openssl/err.h>
 #include <openssl/pem.h>
@@ -20,16 +22,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-template <class T, void (*F)(T*)>
-struct Free {
-  void operator()(T* p) const { F(p); }
-};
-using BioPtr = std::unique_ptr<BIO, Free<BIO, BIO_free_all>>;
-using X509Ptr = std::unique_ptr<X509, Free<X509, X509_free>>;
-using KeyPtr = std::unique_ptr<EVP_PKEY, Free<EVP_PKEY, EVP_PKEY_free>>;
+using namespace ssl;
 using StorePtr = std::unique_ptr<X509_STORE, Free<X509_STORE, X509_STORE_free>>;
 using StoreCtxPtr = std::unique_ptr<X509_STORE_CTX, Free<X509_STORE_CTX, X509_STORE_CTX_free>>;
-using Pkcs7Ptr = std::unique_ptr<PKCS7, Free<PKCS7, PKCS7_free>>;
 
 /// "" when `path` is a readable regular file, else why not.
 std::string unreadable(const std::string& path) {
@@ -41,18 +36,13 @@ std::string unreadable(const std::string& path) {
 }
 
 X509Ptr read_cert(const std::string& path, std::string* error) {
-  BioPtr bio(BIO_new_file(path.c_str(), "r"));
-  X509Ptr cert(bio ? PEM_read_bio_X509(bio.get(), nullptr, nullptr, nullptr) : nullptr);
-  if (!cert) *error = "not a PEM X.509 certificate (" + openssl_error() + ")";
-  return cert;
+  return read_certificate(path, error);
 }
 
 std::string rfc2253(const X509_NAME* name) {
   BioPtr bio(BIO_new(BIO_s_mem()));
   X509_NAME_print_ex(bio.get(), name, 0, XN_FLAG_RFC2253 & ~ASN1_STRFLGS_ESC_MSB);
-  char* data = nullptr;
-  const long n = BIO_get_mem_data(bio.get(), &data);
-  return std::string(data, static_cast<std::size_t>(n));
+  return bio_text(bio.get());
 }
 
 std::string common_name(const X509_NAME* name) {
@@ -163,6 +153,30 @@ std::string check_permissions(const std::string& text, int domain, const std::st
 
 }  // namespace
 
+namespace ssl {
+
+X509Ptr read_certificate(const std::string& path, std::string* error) {
+  BioPtr bio(BIO_new_file(path.c_str(), "r"));
+  X509Ptr cert(bio ? PEM_read_bio_X509(bio.get(), nullptr, nullptr, nullptr) : nullptr);
+  if (!cert) *error = "not a PEM X.509 certificate (" + openssl_error() + ")";
+  return cert;
+}
+
+KeyPtr read_private_key(const std::string& path, std::string* error) {
+  BioPtr bio(BIO_new_file(path.c_str(), "r"));
+  KeyPtr key(bio ? PEM_read_bio_PrivateKey(bio.get(), nullptr, nullptr, nullptr) : nullptr);
+  if (!key) *error = "not a PEM private key (" + openssl_error() + ")";
+  return key;
+}
+
+std::string bio_text(BIO* bio) {
+  char* data = nullptr;
+  const long n = BIO_get_mem_data(bio, &data);
+  return std::string(data, static_cast<std::size_t>(std::max(n, 0L)));
+}
+
+}  // namespace ssl
+
 std::string openssl_error() {
   const unsigned long e = ERR_get_error();
   ERR_clear_error();
@@ -210,10 +224,9 @@ std::string verify_signed(const std::string& p7s_file, const std::string& ca_fil
              " (" + openssl_error() + ")";
     return {};
   }
-  char* data = nullptr;
-  const long n = BIO_get_mem_data(out.get(), &data);
-  if (n <= 0) *error = "the signed document is empty";
-  return std::string(data, static_cast<std::size_t>(std::max(n, 0L)));
+  std::string text = bio_text(out.get());
+  if (text.empty()) *error = "the signed document is empty";
+  return text;
 }
 
 std::string check_identity(const IdentityFiles& f, int domain, const std::string& expected_identity,
@@ -250,9 +263,8 @@ std::string check_identity(const IdentityFiles& f, int domain, const std::string
     }
   }
   {
-    BioPtr bio(BIO_new_file(f.private_key.c_str(), "r"));
-    KeyPtr key(bio ? PEM_read_bio_PrivateKey(bio.get(), nullptr, nullptr, nullptr) : nullptr);
-    if (!key) return f.private_key + ": not a PEM private key (" + openssl_error() + ")";
+    KeyPtr key = read_private_key(f.private_key, &why);
+    if (!key) return f.private_key + ": " + why;
     if (X509_check_private_key(cert.get(), key.get()) != 1) {
       ERR_clear_error();
       return f.private_key + ": not the key of " + kCertificateFile;

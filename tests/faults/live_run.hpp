@@ -75,6 +75,16 @@ class LiveRun {
   /// the other ({"--id", "5"}: not any "--id" and any "5", which a domain id
   /// of 5 would also give).
   std::optional<pid_t> child(const std::vector<std::string>& words) const {
+    for (const auto& [c, args] : children()) {
+      const auto at = std::search(args.begin(), args.end(), words.begin(), words.end());
+      if (!words.empty() && at != args.end()) return c;
+    }
+    return std::nullopt;
+  }
+
+  /// The launcher's children now, each with its command line.
+  std::vector<std::pair<pid_t, std::vector<std::string>>> children() const {
+    std::vector<std::pair<pid_t, std::vector<std::string>>> out;
     std::ifstream in("/proc/" + std::to_string(pid_) + "/task/" + std::to_string(pid_) +
                      "/children");
     pid_t c = 0;
@@ -85,10 +95,9 @@ class LiveRun {
       std::vector<std::string> args;
       std::string a;
       while (std::getline(ss, a, '\0')) args.push_back(a);
-      const auto at = std::search(args.begin(), args.end(), words.begin(), words.end());
-      if (!words.empty() && at != args.end()) return c;
+      out.emplace_back(c, std::move(args));
     }
-    return std::nullopt;
+    return out;
   }
 
   /// Exit status (128 + signal), or -1 after timeout_s.

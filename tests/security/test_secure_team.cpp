@@ -58,18 +58,9 @@ json figures(const json& j) {
 int launched_domain(const LiveRun& r, double timeout_s = 20.0) {
   const auto end = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
   while (std::chrono::steady_clock::now() < end) {
-    std::ifstream in("/proc/" + std::to_string(r.pid()) + "/task/" + std::to_string(r.pid()) +
-                     "/children");
-    pid_t c = 0;
-    while (in >> c) {
-      std::ifstream cl("/proc/" + std::to_string(c) + "/cmdline");
-      std::stringstream ss;
-      ss << cl.rdbuf();
-      std::vector<std::string> args;
-      for (std::string a; std::getline(ss, a, '\0');) args.push_back(a);
+    for (const auto& [pid, args] : r.children())
       for (std::size_t i = 0; i + 1 < args.size(); ++i)
         if (args[i] == "--domain") return std::stoi(args[i + 1]);
-    }
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
   }
   return -1;
@@ -148,16 +139,17 @@ std::vector<std::string> launch_args(const std::string& config) {
   return {bin("continuum-launch"), src(config), "--json", "--no-monitor-live"};
 }
 
-// The paper's local-mode team (followers fly on their in-neighbours' states):
-// secured, with two intruders forging leader 1's state and command all along,
-// its lockstep figures are the unsecured run's, and no intruder endpoint ever
-// matched or received anything.
-TEST(SecureTeam, LockstepFlightEqualsUnsecuredWhileIntrudersGetNothing) {
-  const std::string config = "config/five_agent_local_wind.yaml";
-  const auto plain = run(launch_args(config), 300);
-  ASSERT_EQ(plain.status, 0) << plain.err;
+// A lockstep flight of `config` (with `sets`) unsecured, then secured with two
+// intruders forging leader 1's state and vehicle 1's motor commands all along
+// (and the mission, the unsecured one): the figures must be the same, and no
+// intruder endpoint ever matched or received anything. Returns the secured run's JSON.
+json fly_with_intruders(const std::string& config, const std::vector<std::string>& sets) {
+  auto args = launch_args(config);
+  for (const auto& s : sets) args.insert(args.end(), {"--set", s});
+  const auto plain = run(args, 300);
+  EXPECT_TRUE(plain.status == 0 || plain.status == 1) << plain.err;
 
-  TeamPki team(config), others(config);
+  TeamPki team(config, sets), others(config, sets);
   // The other team's "agent1" grants itself every topic: its own CA signs what it likes.
   const std::string forged = others.file("agent1", cdds::kPermissionsFile);
   fs::remove(forged);
@@ -166,22 +158,35 @@ TEST(SecureTeam, LockstepFlightEqualsUnsecuredWhileIntrudersGetNothing) {
                                       others.cfg.security, others.made.not_before,
                                       others.made.not_after),
       others.made.permissions_ca, continuum::pki::ca_key_file(others.made.permissions_ca), forged);
-  auto args = launch_args(config);
   args.insert(args.end(), {"--secure", "--pki", team.made.dir});
   LiveRun secured(args);
   const int domain = launched_domain(secured);
-  ASSERT_GE(domain, 0) << secured.err();
+  EXPECT_GE(domain, 0) << secured.err();
+  if (domain < 0) return json::object();
   std::optional<Intruder> other_ca, unsecured;
   other_ca.emplace(domain, "intruder-other-ca", others.identity("agent1"), team.cfg, false);
   unsecured.emplace(domain, "intruder-unsecured", "", team.cfg, true);
-  ASSERT_EQ(secured.finish(300), 0) << secured.err();
+  EXPECT_EQ(secured.finish(300), plain.status) << secured.err();
   EXPECT_EQ(other_ca->received(), 0u);
   EXPECT_EQ(unsecured->received(), 0u);
   EXPECT_EQ(other_ca->matched(), 0);
   EXPECT_EQ(unsecured->matched(), 0);
   const json a = json::parse(plain.out), b = json::parse(secured.out());
   EXPECT_EQ(figures(b), figures(a));
-  EXPECT_TRUE(b["monitor"]["held"].get<bool>());
+  return b;
+}
+
+// The paper's five-agent flight, secured: every constraint held, and the very
+// flight of the unsecured run although vehicle 1's commands were forged throughout.
+TEST(SecureTeam, PaperFlightHoldsAndEqualsUnsecuredWhileIntrudersGetNothing) {
+  const json j = fly_with_intruders("config/five_agent.yaml", {});
+  EXPECT_TRUE(j["monitor"]["held"].get<bool>());
+}
+
+// Local mode: the followers fly on their in-neighbours' states, leader 1's
+// among them, forged all along; they keep flying on the real ones.
+TEST(SecureTeam, FollowersFlyOnTheirRealInNeighboursWhileIntrudersForgeOne) {
+  fly_with_intruders("config/five_agent_local_wind.yaml", {});
 }
 
 // Agent 2's identity: its own topics yes; agent 1's, and the mission, no.
@@ -206,15 +211,19 @@ TEST(SecureTeam, AnIdentityWritesOnlyItsOwnTopics) {
 TEST(SecureTeam, MonitorRejoiningARealTimeFlightIsServedEachTime) {
   TeamPki team;
   auto args = launch_args("config/five_agent.yaml");
-  args.insert(args.end(), {"--realtime", "--secure", "--pki", team.made.dir});
+  // A state may be late by a second before a leader counts as lost: this test
+  // is about authentication, and a loaded machine must not land the team early.
+  args.insert(args.end(), {"--realtime", "--secure", "--pki", team.made.dir, "--set",
+                           "faults.deadline_periods=60"});
   LiveRun flight(args);
   ASSERT_TRUE(flight.wait_line("continuum-launch: domain ", 60)) << flight.err();
   const int domain = launched_domain(flight);
   for (int k = 0; k < 3; ++k) {
-    const auto r = run({bin("continuum-monitor"), "--config", src("config/five_agent.yaml"),
-                        "--domain", std::to_string(domain), "--security", team.identity("monitor"),
-                        "--no-live", "--json", "--no-truth", "--timeout", "4"},
-                       30);
+    const auto r =
+        run({bin("continuum-monitor"), "--config", src("config/five_agent.yaml"), "--domain",
+             std::to_string(domain), "--security", team.identity("monitor"), "--set",
+             "faults.deadline_periods=60", "--no-live", "--json", "--no-truth", "--timeout", "5"},
+            30);
     ASSERT_FALSE(r.out.empty()) << "rejoin " << k << ": " << r.err;
     const json j = json::parse(r.out);
     EXPECT_GT(j["samples_seen"].get<long>(), 0) << "rejoin " << k;

@@ -20,6 +20,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 
+#include "continuum/dds/openssl.hpp"
 #include "continuum/dds/security.hpp"
 
 namespace continuum::pki {
@@ -28,14 +29,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-template <class T, void (*F)(T*)>
-struct Free {
-  void operator()(T* p) const { F(p); }
-};
-using BioPtr = std::unique_ptr<BIO, Free<BIO, BIO_free_all>>;
-using X509Ptr = std::unique_ptr<X509, Free<X509, X509_free>>;
-using KeyPtr = std::unique_ptr<EVP_PKEY, Free<EVP_PKEY, EVP_PKEY_free>>;
-using Pkcs7Ptr = std::unique_ptr<PKCS7, Free<PKCS7, PKCS7_free>>;
+using namespace dds::ssl;
 
 [[noreturn]] void fail(const std::string& what) {
   throw PkiError(what + " (" + dds::openssl_error() + ")");
@@ -57,12 +51,6 @@ void write_file(const std::string& path, const std::string& data, mode_t mode) {
   }
   ::fchmod(fd, mode);  // the umask must not widen or narrow it
   if (::close(fd) != 0) throw PkiError(path + ": " + std::strerror(errno));
-}
-
-std::string bio_text(BIO* bio) {
-  char* data = nullptr;
-  const long n = BIO_get_mem_data(bio, &data);
-  return std::string(data, static_cast<std::size_t>(n > 0 ? n : 0));
 }
 
 KeyPtr new_key() {
@@ -130,16 +118,16 @@ X509Ptr new_cert(EVP_PKEY* key, const std::string& cn, const std::string& org, X
 }
 
 X509Ptr read_cert(const std::string& path) {
-  BioPtr bio(BIO_new_file(path.c_str(), "r"));
-  X509Ptr c(bio ? PEM_read_bio_X509(bio.get(), nullptr, nullptr, nullptr) : nullptr);
-  if (!c) fail(path + ": not a PEM certificate");
+  std::string why;
+  X509Ptr c = read_certificate(path, &why);
+  if (!c) throw PkiError(path + ": " + why);
   return c;
 }
 
 KeyPtr read_key(const std::string& path) {
-  BioPtr bio(BIO_new_file(path.c_str(), "r"));
-  KeyPtr k(bio ? PEM_read_bio_PrivateKey(bio.get(), nullptr, nullptr, nullptr) : nullptr);
-  if (!k) fail(path + ": not a PEM private key");
+  std::string why;
+  KeyPtr k = read_private_key(path, &why);
+  if (!k) throw PkiError(path + ": " + why);
   return k;
 }
 
