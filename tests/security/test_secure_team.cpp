@@ -66,6 +66,17 @@ int launched_domain(const LiveRun& r, double timeout_s = 20.0) {
   return -1;
 }
 
+/// What an intruder writes is marked, so that what it reads of its own (its
+/// readers match its own writers) is not counted as the team's.
+constexpr std::uint64_t kForgedTick = std::uint64_t(1) << 60;
+bool forged(const msg::AgentState& s) { return s.stamp_s() < 0.0; }
+bool forged(const msg::MotorCommand& c) { return c.tick() >= kForgedTick; }
+bool forged(const msg::MissionCommand& m) { return m.seq() == 99; }
+template <class T>
+bool forged(const T&) {
+  return false;
+}
+
 /// A participant on the team's domain that reads every topic of the team and
 /// writes forged states and commands (and the mission) as long as it lives.
 class Intruder {
@@ -91,6 +102,7 @@ class Intruder {
     forger_ = std::jthread([this](std::stop_token stop) {
       msg::AgentState s;
       s.id(1);
+      s.stamp_s(-1.0);
       s.position_m().z(9.0);
       msg::MotorCommand c;
       c.throttle({1.0, 1.0, 1.0, 1.0});
@@ -99,7 +111,7 @@ class Intruder {
       m.land_now(true);
       for (std::uint64_t k = 0; !stop.stop_requested(); ++k) {
         s.tick(k);
-        c.tick(k);
+        c.tick(kForgedTick + k);
         state_->write(s);
         command_->write(c);
         if (mission_ && k % 50 == 0) mission_->write(m);
@@ -109,25 +121,23 @@ class Intruder {
   }
   ~Intruder() { forger_ = {}; }
   std::uint64_t received() const { return received_.load(); }
-  /// Every endpoint's matched peers: none may ever have matched it.
-  int matched() const {
-    int n = state_->matched() + command_->matched() + (mission_ ? mission_->matched() : 0);
-    for (const auto& m : matched_) n += m();
-    return n;
+  /// Readers that matched its forging writers, less its own reader of each topic.
+  int forgers_matched() const {
+    const int own = mission_ ? 3 : 2;
+    return state_->matched() + command_->matched() + (mission_ ? mission_->matched() : 0) - own;
   }
 
  private:
   template <class T, class PubSubType>
   void read(const std::string& topic, cdds::Qos qos) {
-    auto r = std::make_shared<cdds::Reader<T, PubSubType>>(
-        p_, topic, qos, [this](const T&) { received_.fetch_add(1); });
-    matched_.push_back([r] { return r->matched(); });
+    auto r = std::make_shared<cdds::Reader<T, PubSubType>>(p_, topic, qos, [this](const T& sample) {
+      if (!forged(sample)) received_.fetch_add(1);
+    });
     readers_.push_back(r);
   }
 
   cdds::Participant p_;
   std::atomic<std::uint64_t> received_{0};
-  std::vector<std::function<int()>> matched_;
   std::vector<std::shared_ptr<void>> readers_;
   std::unique_ptr<StateWriter> state_;
   std::unique_ptr<CommandWriter> command_;
@@ -169,8 +179,8 @@ json fly_with_intruders(const std::string& config, const std::vector<std::string
   EXPECT_EQ(secured.finish(300), plain.status) << secured.err();
   EXPECT_EQ(other_ca->received(), 0u);
   EXPECT_EQ(unsecured->received(), 0u);
-  EXPECT_EQ(other_ca->matched(), 0);
-  EXPECT_EQ(unsecured->matched(), 0);
+  EXPECT_EQ(other_ca->forgers_matched(), 0);
+  EXPECT_EQ(unsecured->forgers_matched(), 0);
   const json a = json::parse(plain.out), b = json::parse(secured.out());
   EXPECT_EQ(figures(b), figures(a));
   return b;
@@ -211,19 +221,30 @@ TEST(SecureTeam, AnIdentityWritesOnlyItsOwnTopics) {
 TEST(SecureTeam, MonitorRejoiningARealTimeFlightIsServedEachTime) {
   TeamPki team;
   auto args = launch_args("config/five_agent.yaml");
-  // A state may be late by a second before a leader counts as lost: this test
-  // is about authentication, and a loaded machine must not land the team early.
-  args.insert(args.end(), {"--realtime", "--secure", "--pki", team.made.dir, "--set",
-                           "faults.deadline_periods=60"});
+  // This test is about authentication: a loaded machine must not land the
+  // team early (a late state, a lost leader), and the plan lasts 48 s.
+  const std::vector<std::string> sets{"faults.deadline_periods=60", "control.neighbor_timeout=2",
+                                      "plan.segment_duration=8"};
+  args.insert(args.end(), {"--realtime", "--secure", "--pki", team.made.dir});
+  for (const auto& s : sets) args.insert(args.end(), {"--set", s});
   LiveRun flight(args);
   ASSERT_TRUE(flight.wait_line("continuum-launch: domain ", 60)) << flight.err();
   const int domain = launched_domain(flight);
   for (int k = 0; k < 3; ++k) {
-    const auto r =
-        run({bin("continuum-monitor"), "--config", src("config/five_agent.yaml"), "--domain",
-             std::to_string(domain), "--security", team.identity("monitor"), "--set",
-             "faults.deadline_periods=60", "--no-live", "--json", "--no-truth", "--timeout", "5"},
-            30);
+    std::vector<std::string> mon{bin("continuum-monitor"),
+                                 "--config",
+                                 src("config/five_agent.yaml"),
+                                 "--domain",
+                                 std::to_string(domain),
+                                 "--security",
+                                 team.identity("monitor"),
+                                 "--no-live",
+                                 "--json",
+                                 "--no-truth",
+                                 "--timeout",
+                                 "5"};
+    for (const auto& s : sets) mon.insert(mon.end(), {"--set", s});
+    const auto r = run(mon, 30);
     ASSERT_FALSE(r.out.empty()) << "rejoin " << k << ": " << r.err;
     const json j = json::parse(r.out);
     EXPECT_GT(j["samples_seen"].get<long>(), 0) << "rejoin " << k;
