@@ -262,10 +262,13 @@ int Launcher::run(int domain, const std::string& bin_dir, const std::string& dds
   // The monitor must see the flight from its first sample: in lockstep nothing
   // moves before the MissionCommand, so it goes out once the monitor has matched.
   if (failure.empty()) {
-    const auto give_up = cl::Clock::now() + std::chrono::seconds(60);
+    // Secured, a lost authentication message is resent after 0.5 s, then
+    // doubling (fixed in Fast DDS 2.9): on a loaded machine matching takes longer.
+    const int match_s = dep.pki.empty() ? 60 : 120;
+    const auto give_up = cl::Clock::now() + std::chrono::seconds(match_s);
     while (!std::filesystem::exists(files.monitor_ready)) {
       if (cl::Clock::now() > give_up) {
-        failure = "the monitor did not match the team within 60 s";
+        failure = "the monitor did not match the team within " + std::to_string(match_s) + " s";
         break;
       }
       auto ev = team_.step(std::chrono::milliseconds(20), &signals_);
