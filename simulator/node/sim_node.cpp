@@ -33,7 +33,7 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
     : cfg_(cfg),
       opt_(opt),
       world_(cfg.sim, initial_positions(cfg)),
-      participant_(opt.domain_id, "continuum-sim"),
+      participant_(opt.domain_id, "continuum-sim", opt.security_dir),
       health_(cfg.agents.size(), opt.time_mode, health_limits(cfg.faults, opt.time_mode)) {
   vehicles_.reserve(cfg.agents.size());
   // Every periodic stream carries a DEADLINE sized to its rate, the same on
