@@ -5,14 +5,15 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=RelWithDebInfo
 
 # Debian 12 packages; nothing is downloaded from anywhere else. The build
 # needs BUILD_DEB_PACKAGES (docker/Dockerfile installs only these, with
-# `make deps-build`); plots, the compose-file tests (docker-compose config) and
-# the network-namespace tests (ip netns) need the rest.
+# `make deps-build`); plots, the compose-file tests (docker-compose config), the
+# network-namespace tests (ip netns) and the container tests (docker.io's daemon
+# and client, debootstrap for base images without a registry) need the rest.
 BUILD_DEB_PACKAGES := cmake g++ make pkg-config libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools \
   libeigen3-dev libyaml-cpp-dev libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev \
   libbenchmark-dev
 # clang and its runtime build the YAML loader's libFuzzer target (tests/faults).
 DEB_PACKAGES := $(BUILD_DEB_PACKAGES) python3 python3-matplotlib python3-numpy docker-compose iproute2 \
-  clang libclang-rt-14-dev
+  clang libclang-rt-14-dev docker.io debootstrap
 
 .PHONY: all deps deps-build build test demo bench format clean
 
@@ -40,8 +41,14 @@ $(BUILD)/CMakeCache.txt:
 build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j$(JOBS)
 
+# The containers last, on their own (ctest -L docker; docs/deploy.md): they load
+# the machine, which the real-time tests before them must not share. The image
+# built from source (ctest -L image-from-source) is not part of it.
 test: build
-	cd $(BUILD) && ctest --output-on-failure --timeout 600
+	cd $(BUILD) && status=0; \
+	  ctest --output-on-failure --timeout 600 -LE 'docker|image-from-source' || status=1; \
+	  ctest --output-on-failure --timeout 600 -L docker || status=1; \
+	  exit $$status
 
 # The paper's pre-flight check, then its five-quadrotor flight end to end with
 # the live monitor; the figures land in out/demo/.

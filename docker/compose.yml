@@ -2,29 +2,25 @@
 #   continuum-launch config/five_agent.yaml --emit-compose FILE
 # Regenerate it rather than editing it (docs/deploy.md). Build the image first,
 # from the repository root:
-#   docker build -f docker/Dockerfile -t continuum .
+#   DOCKER_BUILDKIT=1 docker build -f docker/Dockerfile -t continuum .
 # then fly; the exit status is the monitor's verdict (0 held, 1 violated):
 #   docker-compose -f FILE up --exit-code-from monitor
+#   docker-compose -f FILE down
 # Every service has its own network namespace on the bridge network `team`;
 # DDS runs over UDPv4 only (dds_multihost.xml: no shared memory between containers).
 version: "2.4"
 services:
   sim:
     image: ${CONTINUUM_IMAGE:-continuum:latest}
-    command: ["continuum-sim", "--truth-readers", "1", "--config", "/opt/continuum/config/five_agent.yaml", "--domain", "0", "--dds-profile", "/opt/continuum/config/dds_multihost.xml"]
+    command: ["continuum-sim", "--truth-readers", "1", "--json", "--config", "/opt/continuum/config/five_agent.yaml", "--domain", "0", "--dds-profile", "/opt/continuum/config/dds_multihost.xml"]
     networks: [team]
-    healthcheck:
-      test: ["CMD-SHELL", "kill -0 1"]
-      interval: 1s
-      timeout: 2s
-      retries: 30
   agent1:
     image: ${CONTINUUM_IMAGE:-continuum:latest}
     command: ["continuum-agent", "--id", "1", "--matched-file", "/tmp/matched.json", "--config", "/opt/continuum/config/five_agent.yaml", "--domain", "0", "--dds-profile", "/opt/continuum/config/dds_multihost.xml"]
     networks: [team]
     healthcheck:
       test: ["CMD", "test", "-f", "/tmp/matched.json"]
-      interval: 1s
+      interval: 2s
       timeout: 2s
       retries: 30
   agent2:
@@ -33,7 +29,7 @@ services:
     networks: [team]
     healthcheck:
       test: ["CMD", "test", "-f", "/tmp/matched.json"]
-      interval: 1s
+      interval: 2s
       timeout: 2s
       retries: 30
   agent3:
@@ -42,7 +38,7 @@ services:
     networks: [team]
     healthcheck:
       test: ["CMD", "test", "-f", "/tmp/matched.json"]
-      interval: 1s
+      interval: 2s
       timeout: 2s
       retries: 30
   agent4:
@@ -51,7 +47,7 @@ services:
     networks: [team]
     healthcheck:
       test: ["CMD", "test", "-f", "/tmp/matched.json"]
-      interval: 1s
+      interval: 2s
       timeout: 2s
       retries: 30
   agent5:
@@ -60,43 +56,50 @@ services:
     networks: [team]
     healthcheck:
       test: ["CMD", "test", "-f", "/tmp/matched.json"]
-      interval: 1s
+      interval: 2s
       timeout: 2s
       retries: 30
+  mission:
+    image: ${CONTINUUM_IMAGE:-continuum:latest}
+    command: ["continuum-launch", "/opt/continuum/config/five_agent.yaml", "--mission-only", "--domain", "0", "--dds-profile", "/opt/continuum/config/dds_multihost.xml"]
+    networks: [team]
+    depends_on:
+      sim:
+        condition: service_started
+      agent1:
+        condition: service_healthy
+      agent2:
+        condition: service_healthy
+      agent3:
+        condition: service_healthy
+      agent4:
+        condition: service_healthy
+      agent5:
+        condition: service_healthy
   monitor:
     image: ${CONTINUUM_IMAGE:-continuum:latest}
-    command: ["continuum-monitor", "--no-live", "--json", "--ready-file", "/tmp/monitor.ready", "--config", "/opt/continuum/config/five_agent.yaml", "--domain", "0", "--dds-profile", "/opt/continuum/config/dds_multihost.xml"]
+    command: ["continuum-monitor", "--no-live", "--ready-file", "/tmp/monitor.ready", "--json-file", "/tmp/summary.json", "--config", "/opt/continuum/config/five_agent.yaml", "--domain", "0", "--dds-profile", "/opt/continuum/config/dds_multihost.xml"]
     networks: [team]
     healthcheck:
       test: ["CMD", "test", "-f", "/tmp/monitor.ready"]
-      interval: 1s
+      interval: 2s
       timeout: 2s
       retries: 30
     depends_on:
       sim:
         condition: service_started
       agent1:
-        condition: service_started
-      agent2:
-        condition: service_started
-      agent3:
-        condition: service_started
-      agent4:
-        condition: service_started
-      agent5:
-        condition: service_started
-  mission:
-    image: ${CONTINUUM_IMAGE:-continuum:latest}
-    command: ["continuum-launch", "/opt/continuum/config/five_agent.yaml", "--mission-only", "--domain", "0", "--dds-profile", "/opt/continuum/config/dds_multihost.xml"]
-    networks: [team]
-    healthcheck:
-      test: ["CMD-SHELL", "kill -0 1"]
-      interval: 1s
-      timeout: 2s
-      retries: 30
-    depends_on:
-      monitor:
         condition: service_healthy
+      agent2:
+        condition: service_healthy
+      agent3:
+        condition: service_healthy
+      agent4:
+        condition: service_healthy
+      agent5:
+        condition: service_healthy
+      mission:
+        condition: service_started
 networks:
   team:
     driver: bridge

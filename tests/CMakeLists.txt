@@ -1,9 +1,10 @@
 include(GoogleTest)
 
-# continuum_test(NAME SOURCES a.cpp b.cpp LIBS lib... LABELS unit [SERIAL])
-# One gtest binary; every TEST becomes its own ctest entry with the labels.
+# continuum_test(NAME SOURCES a.cpp b.cpp LIBS lib... LABELS unit [SERIAL] [FIXTURES f...])
+# One gtest binary; every TEST becomes its own ctest entry with the labels (and
+# the ctest fixtures it requires).
 function(continuum_test name)
-  cmake_parse_arguments(T "SERIAL" "" "SOURCES;LIBS;LABELS" ${ARGN})
+  cmake_parse_arguments(T "SERIAL" "" "SOURCES;LIBS;LABELS;FIXTURES" ${ARGN})
   add_executable(${name} ${T_SOURCES})
   target_link_libraries(${name} PRIVATE ${T_LIBS} GTest::gtest GTest::gmock GTest::gtest_main)
   target_compile_options(${name} PRIVATE ${CONTINUUM_WARNINGS})
@@ -16,10 +17,13 @@ function(continuum_test name)
   if(T_SERIAL)
     list(APPEND props RUN_SERIAL TRUE)
   endif()
+  if(T_FIXTURES)
+    list(APPEND props FIXTURES_REQUIRED "${T_FIXTURES}")
+  endif()
   gtest_discover_tests(${name} PROPERTIES ${props} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(sub core config simulator agent monitor dds e2e tools deploy faults bench)
+foreach(sub core config simulator agent monitor dds e2e tools deploy faults bench docker)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

@@ -505,10 +505,29 @@ double control_deadline_s(const TeamConfig& cfg, bool realtime) {
   return realtime ? deadline_s(cfg.faults, cfg.sim.control_rate_hz) : 0.0;
 }
 
+namespace {
+// The config format this build reads: a config's optional top-level `schema`
+// (default 1) may not exceed it (docs/config.md). Raised with every change that
+// an older build would misread or reject.
+constexpr int kConfigSchema = 1;
+}  // namespace
+
 TeamConfig parse_team_config(const yaml::Node& root) {
   root.expect_map();
   reject_duplicate_keys(root);
-  root.allow_keys({"team", "agents", "plan", "simulation", "control", "faults"});
+  // Before the keys: a newer config may have keys this build does not know,
+  // and "too new" is the message its user needs.
+  if (auto v = root.optional("schema")) {
+    const int schema = v->as<int>();
+    if (schema < 1) v->fail("schema " + std::to_string(schema) + ": the config schemas start at 1");
+    if (schema > kConfigSchema)
+      v->fail("config schema " + std::to_string(schema) +
+              " is newer than this build of "
+              "Continuum reads (schema " +
+              std::to_string(kConfigSchema) +
+              "): use a build or image made from newer sources (docs/config.md)");
+  }
+  root.allow_keys({"schema", "team", "agents", "plan", "simulation", "control", "faults"});
   TeamConfig cfg;
   cfg.file = root.source().file;
   cfg.team = parse_team(root["team"]);

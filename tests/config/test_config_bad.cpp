@@ -107,6 +107,12 @@ const BadCase kCases[] = {
     {"waypoint_singular", 15, 7, "plan.waypoints.1: this waypoint makes Q singular"},
     {"waypoint_translate_wrong_length", 15, 19,
      "plan.waypoints.1.translate: expected 2 coordinates (team.dimension), found 1"},
+    // A config for a newer Continuum, with a key this build does not know:
+    // the schema is reported, not the key.
+    {"schema_newer", 1, 9,
+     "schema: config schema 2 is newer than this build of Continuum reads (schema 1): use a "
+     "build or image made from newer sources (docs/config.md)"},
+    {"schema_zero", 1, 9, "schema: schema 0: the config schemas start at 1"},
     {"wrong_type_agents", 6, 9, "agents: expected a list, found a map"},
     {"wrong_type_epsilon", 3, 12, "team.epsilon: expected a number, found 'abc'"},
     {"wrong_type_id", 8, 10, "agents.1.id: expected an integer, found '2.5'"},

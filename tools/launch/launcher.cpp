@@ -364,8 +364,11 @@ std::string compose_yaml(const Options& opt, const TeamConfig& cfg) {
       y << "    networks:\n      team:\n        ipv4_address: " << server_ip << "\n";
     else
       y << "    networks: [team]\n";
-    y << "    healthcheck:\n      test: " << flow_list(health) << "\n"
-      << "      interval: 1s\n      timeout: 2s\n      retries: 30\n";
+    // Every check is a process started in the container, for the whole run:
+    // only where it says more than "running", and not too often on a loaded host.
+    if (!health.empty())
+      y << "    healthcheck:\n      test: " << flow_list(health) << "\n"
+        << "      interval: 2s\n      timeout: 2s\n      retries: 30\n";
     if (!depends.empty()) {
       y << "    depends_on:\n";
       for (const auto& [d, cond] : depends)
@@ -373,51 +376,60 @@ std::string compose_yaml(const Options& opt, const TeamConfig& cfg) {
     }
     y << extra;
   };
-  const std::vector<std::string> alive{"CMD-SHELL", "kill -0 1"};
-
   y << "# docker-compose file for the team of " << config_arg << " (" << cfg.agents.size()
     << " agents), written by\n"
     << "#   continuum-launch " << config_arg << " --emit-compose FILE"
-    << (opt.discovery_server ? " --discovery-server" : "");
+    << (opt.discovery_server ? " --discovery-server" : "") << (opt.realtime ? " --realtime" : "");
   for (const auto& s : opt.sets) y << " --set " << s;
   y << "\n# Regenerate it rather than editing it (docs/deploy.md). Build the image first,\n"
     << "# from the repository root:\n"
-    << "#   docker build -f docker/Dockerfile -t continuum .\n"
+    << "#   DOCKER_BUILDKIT=1 docker build -f docker/Dockerfile -t continuum .\n"
     << "# then fly; the exit status is the monitor's verdict (0 held, 1 violated):\n"
     << "#   docker-compose -f FILE up --exit-code-from monitor\n"
+    << "#   docker-compose -f FILE down\n"
     << "# Every service has its own network namespace on the bridge network `team`;\n"
     << "# DDS runs over UDPv4 only (dds_multihost.xml: no shared memory between containers).\n"
     << "version: \"2.4\"\n"
     << "services:\n";
   std::vector<std::pair<std::string, std::string>> base;
   if (opt.discovery_server) {
-    base.emplace_back("discovery", "service_healthy");
-    service("discovery", {"fast-discovery-server", "-i", "0", "-l", "0.0.0.0", "-p", "11811"},
-            alive, {},
+    base.emplace_back("discovery", "service_started");
+    service("discovery", {"fast-discovery-server", "-i", "0", "-l", "0.0.0.0", "-p", "11811"}, {},
+            {},
             "    environment:\n      FASTRTPS_DEFAULT_PROFILES_FILE: " + quoted(profile) +
                 "\n    stop_signal: SIGINT  # SIGTERM would kill it without its shutdown\n");
   }
-  service("sim", args({"continuum-sim", "--truth-readers", "1"}), alive, base);
+  // --json: the sim's statistics (real-time factor) go to the log when it stops.
+  std::vector<std::string> sim{"continuum-sim", "--truth-readers", "1", "--json"};
+  if (opt.realtime) sim.push_back("--realtime");
+  service("sim", args(sim), {}, base);
   std::vector<std::pair<std::string, std::string>> team = base;
   team.emplace_back("sim", "service_started");
   for (const auto& a : cfg.agents) {
     const std::string id = std::to_string(a.id);
+    std::vector<std::string> agent{"continuum-agent", "--id", id, "--matched-file",
+                                   "/tmp/matched.json"};
+    if (opt.realtime) agent.push_back("--realtime");
     // Healthy once it has matched its in-neighbours' state topics.
-    service("agent" + id,
-            args({"continuum-agent", "--id", id, "--matched-file", "/tmp/matched.json"}),
-            {"CMD", "test", "-f", "/tmp/matched.json"}, base);
-    team.emplace_back("agent" + id, "service_started");
+    service("agent" + id, args(agent), {"CMD", "test", "-f", "/tmp/matched.json"}, base);
+    team.emplace_back("agent" + id, "service_healthy");
   }
-  service("monitor",
-          args({"continuum-monitor", "--no-live", "--json", "--ready-file", "/tmp/monitor.ready"}),
-          {"CMD", "test", "-f", "/tmp/monitor.ready"}, team);
-  // The MissionCommand goes out once the monitor has matched the team, as
-  // continuum-launch does; it must not end before the monitor (up
-  // --exit-code-from stops everything when any service ends).
+  // The MissionCommand goes out once the sim, every agent and the monitor have
+  // matched it; it must not end before the monitor (up --exit-code-from stops
+  // everything when any service ends).
   std::vector<std::string> mission{"continuum-launch", cfg_in, "--mission-only", "--domain", domain,
                                    "--dds-profile",    profile};
   for (const auto& s : opt.sets) mission.insert(mission.end(), {"--set", s});
-  service("mission", mission, alive, {{"monitor", "service_healthy"}});
+  service("mission", mission, {}, team);
+  // Last: the simulator ticks once the monitor's ground-truth reader is there,
+  // so no container is still being created while the team flies (a stall of
+  // the whole host in real time). The summary table on stdout, where
+  // `docker-compose up` shows it; the JSON in the container (docker cp).
+  team.emplace_back("mission", "service_started");
+  service("monitor",
+          args({"continuum-monitor", "--no-live", "--ready-file", "/tmp/monitor.ready",
+                "--json-file", "/tmp/summary.json"}),
+          {"CMD", "test", "-f", "/tmp/monitor.ready"}, team);
   y << "networks:\n  team:\n    driver: bridge\n";
   if (opt.discovery_server) y << "    ipam:\n      config:\n        - subnet: " << subnet << "\n";
   return y.str();
