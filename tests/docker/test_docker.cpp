@@ -213,7 +213,10 @@ TEST_F(Docker, MountedTwelveAgentTeamFlies) {
       run({"/usr/bin/python3", source("bench/discovery/make_team"), "12", "-o", cfg});
   ASSERT_EQ(gen.status, 0) << gen.err;
   ::chmod(cfg.c_str(), 0644);
-  emit(cfg);
+  // 15 containers on a shared 2-core host: a liveliness lease (wall clock)
+  // four times the default, so that a loaded host's stall is not taken for a
+  // dead process. Lockstep: the flight itself does not change.
+  emit(cfg, {"--set", "faults.liveliness_lease=2.0"});
   EXPECT_NE(slurp(file_).find(cfg + ":/opt/continuum/team/team12.yaml:ro"), std::string::npos);
   const RunResult r = up();
   ASSERT_EQ(r.status, 0) << r.out << r.err;
@@ -238,21 +241,26 @@ TEST_F(Docker, DiscoveryServerAsAService) {
 // on one machine (docs/reliability.md): its vehicle falls, the others fly on
 // and land, the monitor names the lost agent; no two vehicles touch.
 TEST_F(Docker, RealTimeFollowerContainerKilledMidFlight) {
-  emit(source("config/five_agent.yaml"), {"--realtime", "--set", "team.follower_mode=local"});
+  // The tests' 15 or so containers share two cores with whatever else runs:
+  // wall-clock limits a few times the defaults, so that only the kill (not a
+  // loaded host) loses an agent. The rules acting are the same.
+  emit(source("config/five_agent.yaml"),
+       {"--realtime", "--set", "team.follower_mode=local", "--set", "faults.deadline_periods=60",
+        "--set", "faults.liveliness_lease=1.5", "--set", "control.neighbor_timeout=1.0"});
   // Detached: `up --exit-code-from` would end the run when the killed one exits.
   const RunResult u = compose({"up", "--detach"});
   ASSERT_EQ(u.status, 0) << u.out << u.err;
   const std::string monitor = container("monitor");
   ASSERT_FALSE(monitor.empty());
-  // Airborne: the mission's start (sim time 5.2 s here) is about 5 s of wall clock
-  // after the MissionCommand.
+  // Mid-plan: the plan starts at 7.1 s (sim time), about as long after the
+  // MissionCommand in real time.
   const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
   while (compose({"logs", "--no-color", "mission"}, 30).out.find("MissionCommand sent") ==
          std::string::npos) {
     ASSERT_LT(std::chrono::steady_clock::now(), give_up) << compose({"logs"}).out;
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
   }
-  std::this_thread::sleep_for(std::chrono::seconds(8));
+  std::this_thread::sleep_for(std::chrono::seconds(10));
   const RunResult k = run({docker_, "kill", container("agent5")}, 60);
   ASSERT_EQ(k.status, 0) << k.err;
   const RunResult w = run({docker_, "wait", monitor}, 240);
@@ -265,9 +273,9 @@ TEST_F(Docker, RealTimeFollowerContainerKilledMidFlight) {
   ASSERT_TRUE(mon.is_object()) << logs;
   EXPECT_TRUE(mon["lost_agents"].contains("5")) << mon.dump(2);
   EXPECT_EQ(mon["lost_agents"].size(), 1u) << mon.dump(2);
-  EXPECT_TRUE(mon["flight_ended"].get<bool>()) << mon.dump(2);
+  EXPECT_EQ(mon["flight_ended"], true) << mon.dump(2);
   // Nothing collides: the collision constraint held between the flying vehicles.
-  EXPECT_TRUE(mon["constraints"]["collision"]["held"].get<bool>()) << mon.dump(2);
+  EXPECT_EQ(mon["constraints"]["collision"]["held"], true) << mon.dump(2);
   std::printf("monitor: exit %s, %s\n", verdict.c_str(), mon["reason"].dump().c_str());
 }
 
@@ -281,9 +289,12 @@ TEST_F(Docker, ConfigTheImageCannotReadFailsClearly) {
   const RunResult r = up();
   EXPECT_NE(r.status, 0) << r.out << r.err;
   const std::string logs = compose({"logs", "--no-color"}).out;
-  EXPECT_NE((r.out + r.err + logs).find("/opt/continuum/team/private.yaml"), std::string::npos)
+  // Every process says why (docker-compose 1.29's `up` itself only reports the
+  // agents unhealthy, after their healthchecks' retries).
+  EXPECT_NE(logs.find("/opt/continuum/team/private.yaml: cannot open file"), std::string::npos)
       << r.out << r.err << logs;
-  EXPECT_EQ(compose({"ps", "-q", "--filter", "status=running"}).out, "") << "still running";
+  // Nothing running once `up` has returned, before any `down`.
+  EXPECT_EQ(leftovers("ps", "--all=false"), "") << "still running";
 }
 
 // Bad input: a config of a newer schema than the image reads.
@@ -301,5 +312,6 @@ TEST_F(Docker, ConfigNewerThanTheImageFailsClearly) {
   EXPECT_NE((r.out + r.err + logs).find("config schema 2 is newer than this build"),
             std::string::npos)
       << r.out << r.err << logs;
-  EXPECT_EQ(compose({"ps", "-q", "--filter", "status=running"}).out, "") << "still running";
+  // Nothing running once `up` has returned, before any `down`.
+  EXPECT_EQ(leftovers("ps", "--all=false"), "") << "still running";
 }
