@@ -94,7 +94,9 @@ TEST_F(Compose, FiveAgentTeamServicesNetworkHealthchecksAndUdpOnly) {
   for (const auto& kv : doc["services"]) {
     const std::string name = kv.first.as<std::string>();
     const YAML::Node& s = kv.second;
-    EXPECT_TRUE(s["healthcheck"]["test"].IsSequence()) << name;
+    // A healthcheck only where it means "ready" (DDS readers matched).
+    const bool ready_check = name == "monitor" || name.rfind("agent", 0) == 0;
+    EXPECT_EQ(static_cast<bool>(s["healthcheck"]), ready_check) << name;
     EXPECT_EQ(s["networks"][0].as<std::string>(), "team") << name;
     const auto cmd = command(s);
     // UDP only between containers: the multi-host profile, on every process.
@@ -106,15 +108,28 @@ TEST_F(Compose, FiveAgentTeamServicesNetworkHealthchecksAndUdpOnly) {
     EXPECT_FALSE(s["volumes"]) << name << ": a shipped config needs no mount";
   }
   for (int id = 1; id <= 5; ++id) {
-    const auto cmd = command(doc["services"]["agent" + std::to_string(id)]);
+    const std::string agent = "agent" + std::to_string(id);
+    const auto cmd = command(doc["services"][agent]);
     EXPECT_EQ(cmd.at(0), "continuum-agent");
     EXPECT_EQ(*(std::find(cmd.begin(), cmd.end(), "--id") + 1), std::to_string(id));
+    EXPECT_TRUE(has(cmd, "--matched-file"));
+    EXPECT_EQ(doc["services"][agent]["healthcheck"]["test"][3].as<std::string>(),
+              "/tmp/matched.json");
+    // The mission and the monitor start once every agent's readers matched.
+    for (const char* s : {"mission", "monitor"})
+      EXPECT_EQ(doc["services"][s]["depends_on"][agent]["condition"].as<std::string>(),
+                "service_healthy")
+          << s << " on " << agent;
   }
-  // The monitor's exit status is the run's: it must outlive every other
-  // service, and the mission goes out only once it is ready.
+  // The monitor's exit status is the run's; it is created last, so that no
+  // container is still being made while the team flies, and the sim ticks
+  // (the mission goes out) only once the monitor's readers are there.
   EXPECT_TRUE(has(command(doc["services"]["monitor"]), "--ready-file"));
-  EXPECT_EQ(doc["services"]["mission"]["depends_on"]["monitor"]["condition"].as<std::string>(),
-            "service_healthy");
+  EXPECT_EQ(doc["services"]["monitor"]["healthcheck"]["test"][3].as<std::string>(),
+            "/tmp/monitor.ready");
+  EXPECT_EQ(doc["services"]["monitor"]["depends_on"]["mission"]["condition"].as<std::string>(),
+            "service_started");
+  EXPECT_TRUE(has(command(doc["services"]["sim"]), "--json"));
   EXPECT_TRUE(has(command(doc["services"]["mission"]), "--mission-only"));
   EXPECT_NE(slurp(f).find("up --exit-code-from monitor"), std::string::npos);
 }
