@@ -378,7 +378,8 @@ std::string compose_yaml(const Options& opt, const TeamConfig& cfg) {
   y << "# docker-compose file for the team of " << config_arg << " (" << cfg.agents.size()
     << " agents), written by\n"
     << "#   continuum-launch " << config_arg << " --emit-compose FILE"
-    << (opt.discovery_server ? " --discovery-server" : "") << (opt.realtime ? " --realtime" : "");
+    << (opt.discovery_server ? " --discovery-server" : "")
+    << (opt.time_mode == TimeMode::kRealtime ? " --realtime" : "");
   for (const auto& s : opt.sets) y << " --set " << s;
   y << "\n# Regenerate it rather than editing it (docs/deploy.md). Build the image first,\n"
     << "# from the repository root:\n"
@@ -400,7 +401,7 @@ std::string compose_yaml(const Options& opt, const TeamConfig& cfg) {
   }
   // --json: the sim's statistics (real-time factor) go to the log when it stops.
   std::vector<std::string> sim{"continuum-sim", "--truth-readers", "1", "--json"};
-  if (opt.realtime) sim.push_back("--realtime");
+  if (opt.time_mode == TimeMode::kRealtime) sim.push_back("--realtime");
   service("sim", args(sim), {}, base);
   std::vector<std::pair<std::string, std::string>> team = base;
   team.emplace_back("sim", "service_started");
@@ -408,7 +409,7 @@ std::string compose_yaml(const Options& opt, const TeamConfig& cfg) {
     const std::string id = std::to_string(a.id);
     std::vector<std::string> agent{"continuum-agent", "--id", id, "--matched-file",
                                    "/tmp/matched.json"};
-    if (opt.realtime) agent.push_back("--realtime");
+    if (opt.time_mode == TimeMode::kRealtime) agent.push_back("--realtime");
     // Healthy once it has matched its in-neighbours' state topics.
     service("agent" + id, args(agent), {"CMD", "test", "-f", "/tmp/matched.json"}, base);
     team.emplace_back("agent" + id, "service_healthy");
