@@ -3,6 +3,7 @@ add_library(continuum_agentlib
   src/attitude_controller.cpp
   src/estimator.cpp
   src/flight_stack.cpp
+  src/guard.cpp
   src/guidance.cpp
   src/link_channel.cpp
   src/mixer.cpp

@@ -100,15 +100,19 @@ double non_negative(const yaml::Node& n, const char* unit) {
   return v;
 }
 
-TeamSpec parse_team(const yaml::Node& n) {
-  n.allow_keys({"dimension", "epsilon", "delta", "altitude", "follower_mode"});
+// designed: a mission's team, whose delta the designer chooses.
+TeamSpec parse_team(const yaml::Node& n, bool designed = false) {
+  if (designed)
+    n.allow_keys({"dimension", "epsilon", "altitude", "follower_mode"});
+  else
+    n.allow_keys({"dimension", "epsilon", "delta", "altitude", "follower_mode"});
   TeamSpec t;
   const yaml::Node dim = n["dimension"];
   t.dimension = dim.as<int>();
   if (t.dimension != 2 && t.dimension != 3)
     dim.fail("must be 2 (planar team) or 3 (four leaders), found " + std::to_string(t.dimension));
   t.epsilon_m = positive(n["epsilon"], "m");
-  t.delta_m = positive(n["delta"], "m");
+  if (!designed) t.delta_m = positive(n["delta"], "m");
   t.altitude_m = positive(n["altitude"], "m");
   if (auto m = n.optional("follower_mode")) {
     const auto s = m->as<std::string>();
@@ -505,18 +509,33 @@ double control_deadline_s(const TeamConfig& cfg, bool realtime) {
   return realtime ? deadline_s(cfg.faults, cfg.sim.control_rate_hz) : 0.0;
 }
 
-TeamConfig parse_team_config(const yaml::Node& root) {
+namespace {
+
+// Everything but the plan; `designed`: a mission's team (no delta, no plan).
+TeamConfig parse_sections(const yaml::Node& root, bool designed) {
   root.expect_map();
   reject_duplicate_keys(root);
-  root.allow_keys({"team", "agents", "plan", "simulation", "control", "faults"});
+  if (designed)
+    root.allow_keys(
+        {"team", "agents", "simulation", "control", "faults", "obstacles", "guard", "mission"});
+  else
+    root.allow_keys(
+        {"team", "agents", "plan", "simulation", "control", "faults", "obstacles", "guard"});
   TeamConfig cfg;
   cfg.file = root.source().file;
-  cfg.team = parse_team(root["team"]);
+  cfg.team = parse_team(root["team"], designed);
   AgentNodes where;
   const yaml::Node agents = root["agents"];
   cfg.agents = parse_agents(agents, cfg.team.dimension, where);
   validate_formation(cfg.team.dimension, cfg.agents, where, agents);
-  cfg.plan = parse_plan(root["plan"], cfg.team, cfg.agents);
+  if (!designed) cfg.plan = parse_plan(root["plan"], cfg.team, cfg.agents);
+  if (auto o = root.optional("obstacles"); o && !o->raw().IsNull())
+    cfg.obstacles = parse_obstacles(*o, cfg.team.dimension);
+  if (auto g = root.optional("guard"); g && !g->raw().IsNull()) {
+    g->allow_keys({"enabled", "margin"});
+    if (auto e = g->optional("enabled")) cfg.guard.enabled = e->as<bool>();
+    if (auto m = g->optional("margin")) cfg.guard.margin_m = non_negative(*m, "m");
+  }
   // An empty section (`simulation:`) means "all defaults", like an absent one.
   if (auto s = root.optional("simulation"); s && !s->raw().IsNull())
     cfg.sim = parse_simulation_params(*s);
@@ -527,6 +546,43 @@ TeamConfig parse_team_config(const yaml::Node& root) {
   cfg.fingerprint = fnv1a64(canonical_yaml(root));
   return cfg;
 }
+
+}  // namespace
+
+std::vector<Obstacle> parse_obstacles(const yaml::Node& list, int dim) {
+  list.expect_sequence();
+  std::vector<Obstacle> out;
+  for (const yaml::Node& on : list.items()) {
+    on.expect_map();
+    on.allow_keys({"name", "polygon", "box"});
+    Obstacle o;
+    o.name = on.get<std::string>("name", "obstacle " + std::to_string(out.size()));
+    if (on.has("polygon") == on.has("box")) on.fail("give exactly one of 'polygon' or 'box'");
+    try {
+      if (auto p = on.optional("polygon")) {
+        if (dim != 2) p->fail("polygons are 2-D obstacles; a 3-D team uses 'box'");
+        p->expect_sequence();
+        Eigen::MatrixXd V(static_cast<Eigen::Index>(p->size()), 2);
+        Eigen::Index r = 0;
+        for (const yaml::Node& v : p->items()) V.row(r++) = parse_position(v, 2).transpose();
+        o.shape = convex_polygon(V);
+      } else {
+        const yaml::Node b = on["box"];
+        b.expect_map();
+        b.allow_keys({"min", "max"});
+        o.shape = box(parse_position(b["min"], dim), parse_position(b["max"], dim));
+      }
+    } catch (const std::invalid_argument& e) {
+      on.fail(e.what());
+    }
+    out.push_back(std::move(o));
+  }
+  return out;
+}
+
+TeamConfig parse_mission_team(const yaml::Node& root) { return parse_sections(root, true); }
+
+TeamConfig parse_team_config(const yaml::Node& root) { return parse_sections(root, false); }
 
 TeamConfig load_team_config(const std::string& file, const std::vector<std::string>& overrides) {
   return parse_team_config(yaml::load_file(file, overrides));

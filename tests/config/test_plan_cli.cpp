@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <tuple>
+#include <vector>
 
 namespace {
 
@@ -147,3 +149,83 @@ TEST(PlanCli, SingleVehicleIsNotApplicableAndFliesTheSquare) {
 }
 
 }  // namespace
+
+namespace {
+
+// A mission around the paper's team, written to a temporary file.
+std::string mission_file(const std::string& name, const std::string& mission_section,
+                         const std::string& extra = "") {
+  const auto path = std::filesystem::temp_directory_path() /
+                    ("continuum_plan_cli_" + std::to_string(::getpid()) + "_" + name + ".yaml");
+  std::ofstream(path)
+      << R"(team: {dimension: 2, epsilon: 0.28, altitude: 1.5, follower_mode: global}
+agents:
+  - {id: 1, role: leader, position: [-2.36, -1.3625]}
+  - {id: 2, role: leader, position: [2.36, -1.3625]}
+  - {id: 3, role: leader, position: [0.0, 2.7251]}
+  - {id: 4, role: follower, position: [-0.8638, -0.4987], neighbors: [1, 3, 5]}
+  - {id: 5, role: follower, position: [0.8638, -0.4987], neighbors: [2, 3, 4]}
+)" << extra
+      << "mission:\n"
+      << mission_section;
+  return path.string();
+}
+
+}  // namespace
+
+TEST(PlanDesignCli, DesignsAPlanThatCheckAgreesWith) {
+  const std::string m = mission_file("ok", "  steps: [{scale: 0.8}, {scale: 0.8, rotate: 90}]\n");
+  const std::string out = m + ".team.yaml";
+  const Result r = run("design '" + m + "' -o '" + out + "' --json");
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_TRUE(j["feasible"].get<bool>());
+  const Result c = run("check '" + out + "' --json");
+  ASSERT_EQ(c.status, 0) << c.out << c.err;
+  const auto cj = nlohmann::json::parse(c.out);
+  EXPECT_NEAR(cj["lambda_min"].get<double>(), j["lambda_min"].get<double>(), 1e-12);
+  EXPECT_NEAR(cj["min_singular_value"].get<double>(), j["min_singular_value"].get<double>(), 1e-9);
+  EXPECT_NEAR(cj["delta"].get<double>(), j["delta_g"].get<double>(), 1e-15);
+  const Result t = run("design '" + m + "' -o '" + out + "'");
+  EXPECT_TRUE(has(t.out, "binding")) << t.out;
+  std::filesystem::remove(m);
+  std::filesystem::remove(out);
+}
+
+TEST(PlanDesignCli, TooNarrowAGapIsRefusedWithTheReason) {
+  // Bounding triangle at scale 0.8 and hover: base 0.8 * 4.72 + 2 sqrt(3) (0.1275 + 0.28) = 5.188
+  // m.
+  const std::string m =
+      mission_file("gap", "  steps: [{scale: 0.8}, {scale: 0.8, translate: [0, 10]}]\n",
+                   "obstacles:\n  - {name: left, box: {min: [-20, 5], max: [-2.55, 6]}}\n"
+                   "  - {name: right, box: {min: [2.55, 5], max: [20, 6]}}\n");
+  const std::string out = m + ".team.yaml";
+  const Result r = run("design '" + m + "' -o '" + out + "'");
+  EXPECT_EQ(r.status, 1) << r.out << r.err;
+  EXPECT_TRUE(has(r.err, "obstacle '")) << r.err;
+  EXPECT_TRUE(has(r.err, "overlaps it by 0.04")) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+  std::filesystem::remove(m);
+}
+
+TEST(PlanDesignCli, BadMissionFilesExitTwo) {
+  for (const auto& [name, section, extra] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"nosteps", "  objective: min_time\n", ""},
+           {"unknown", "  steps: [{scale: 0.8}]\n  speed: 3\n", ""},
+           {"negscale", "  steps: [{scale: -0.8}]\n", ""},
+           {"maxmargin", "  objective: max_margin\n  steps: [{scale: 0.8}]\n", ""},
+           {"table",
+            "  characterisation: {table: [[0.1, 0.1], [0.5, 0.2]]}\n  steps: [{scale: 0.8}]\n", ""},
+           {"polygon", "  steps: [{scale: 0.8}]\n",
+            "obstacles: [{polygon: [[0, 0], [1, 1], [2, 2]]}]\n"},
+           {"delta", "  steps: [{scale: 0.8}]\n", "plan: {waypoints: [{scale: 1}]}\n"},
+       }) {
+    const std::string m = mission_file(name, section, extra);
+    const Result r = run("design '" + m + "' -o '" + m + ".out'");
+    EXPECT_EQ(r.status, 2) << name << "\n" << r.out << r.err;
+    EXPECT_TRUE(has(r.err, m)) << name << ": the message names the file\n" << r.err;
+    std::filesystem::remove(m);
+  }
+  EXPECT_EQ(run("design /nonexistent.yaml -o /tmp/x.yaml").status, 2);
+}

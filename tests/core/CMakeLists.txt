@@ -5,3 +5,4 @@ continuum_test(test_trajectory SOURCES test_trajectory.cpp LIBS continuum_core L
 continuum_test(test_derivative_filter SOURCES test_derivative_filter.cpp LIBS continuum_core LABELS unit)
 continuum_test(test_local_comm SOURCES test_local_comm.cpp LIBS continuum_core LABELS unit)
 continuum_test(test_sample_check SOURCES test_sample_check.cpp LIBS continuum_core LABELS unit)
+continuum_test(test_designer SOURCES test_designer.cpp LIBS continuum_core LABELS unit)

@@ -79,6 +79,9 @@ TEST(FiveAgentFlight, LocalModeInWindCompoundsFollowersGlobalDeviation) {
   const json j = launch("config/five_agent_local_wind.yaml", {}, -1);
   ASSERT_TRUE(j.contains("agents")) << j.dump(2);
   EXPECT_TRUE(j["monitor"]["constraints"]["collision"]["held"].get<bool>());
+  // The paper's plan breaks global deviation here; config/missions/paper_local_wind.yaml
+  // is the designed plan for the same poses that holds it (test_e2e_designed).
+  EXPECT_FALSE(j["monitor"]["constraints"]["global_deviation"]["held"].get<bool>());
   double leaders_max = 0;
   for (const char* l : {"1", "2", "3"})
     leaders_max = std::max(leaders_max, j["agents"][l]["global_deviation"]["max"].get<double>());

@@ -13,6 +13,7 @@
 
 #include "continuum/control_params.hpp"
 #include "continuum/fault_params.hpp"
+#include "continuum/obstacles.hpp"
 #include "continuum/sim_params.hpp"
 #include "continuum/yaml_node.hpp"
 
@@ -56,6 +57,14 @@ struct PlanSpec {
   std::vector<PlanWaypoint> waypoints;  ///< first one is where the flight starts
 };
 
+/// The onboard guard (agent/include/continuum/guard.hpp, docs/reliability.md):
+/// on a containment or separation breach deeper than margin_m the vehicle
+/// holds, then lands. Off unless the config turns it on (designed plans do).
+struct GuardParams {
+  bool enabled = false;
+  double margin_m = 0.05;  ///< breach depth (m) tolerated before the failsafe
+};
+
 struct TeamConfig {
   std::string file;
   TeamSpec team;
@@ -64,6 +73,10 @@ struct TeamConfig {
   SimulationParams sim;
   ControlParams control;
   FaultParams faults;  ///< the `faults` section: what receivers reject (docs/reliability.md)
+  /// The `obstacles` section: what the bounding simplex and every vehicle must
+  /// never touch (`continuum-plan check`, the monitor).
+  std::vector<Obstacle> obstacles;
+  GuardParams guard;  ///< the `guard` section
   /// Hash of the canonical (post-override) configuration; teammates compare it.
   std::uint64_t fingerprint = 0;
 
@@ -79,6 +92,13 @@ struct TeamConfig {
 TeamConfig load_team_config(const std::string& file,
                             const std::vector<std::string>& overrides = {});
 TeamConfig parse_team_config(const yaml::Node& root);
+/// A mission file's team (docs/config.md, `continuum-plan design`): the team
+/// config's sections without `plan` and `team.delta`, which the designer
+/// makes, plus the `mission` section the caller parses. Throws yaml::ConfigError.
+TeamConfig parse_mission_team(const yaml::Node& root);
+/// The `obstacles` list: `{name, polygon: [[x, y], ...]}` (2-D, convex hull of
+/// the points) or `{name, box: {min: [...], max: [...]}}` (2-D or 3-D).
+std::vector<Obstacle> parse_obstacles(const yaml::Node& list, int dimension);
 
 /// The document as block YAML with map keys sorted and every scalar quoted:
 /// key order, comments, flow/block style and quoting do not change it.
