@@ -18,6 +18,7 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
                      const AgentNodeOptions& opt)
     : id_(id), cfg_(cfg), opt_(opt), stack_(id, cfg), participant_(participant) {
   for (const AgentSpec& a : cfg.agents) team_ids_.insert(a.id);
+  if (cfg.guard.enabled && !cfg.single_vehicle()) guard_.emplace(id, cfg);
   const double lease_s = cfg.faults.liveliness_lease_s;
   // Every periodic stream carries a DEADLINE (wall clock) sized to its rate,
   // the same on both ends so that they match (docs/topics.md); the 400 Hz
@@ -73,6 +74,7 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
           if (check_state(sample, l, team_ids_, cfg_.faults.samples, std::nullopt)) return;
           std::lock_guard<std::mutex> lock(mutex_);
           leader_stamp_[l] = std::max(leader_stamp_[l], sample.stamp_s);
+          heard_[l] = sample.position_m.head(cfg_.team.dimension);
           silent_.erase(l);
         },
         dds::Watch{state_deadline, [this, l] { on_state_deadline(l); }}));
@@ -223,6 +225,7 @@ void AgentNode::on_neighbor_sample(int j, const msg::AgentState& s) {
   check_fingerprint(s.config_fingerprint(), "agent " + std::to_string(j));
   if (cfg_.agent(j).role == Role::kLeader)
     leader_stamp_[j] = std::max(leader_stamp_[j], sample.stamp_s);
+  heard_[j] = sample.position_m.head(cfg_.team.dimension);
   dead_neighbors_.erase(j);
   token_lost_at_.erase(j);
   silent_.erase(j);
@@ -366,6 +369,7 @@ void AgentNode::step(const msg::SensorFrame& f) {
   }
   take_sensors(f);
   const MotorCommand cmd = stack_.update(t, last_imu_);
+  if (guard_ && stack_.mode() == FlightMode::kMission && !guard_->tripped()) check_guard(t);
   // The state goes out before the command: the simulator starts the next tick
   // only after every command, so neighbours' states of tick k precede tick k+1.
   const bool state_tick =
@@ -378,6 +382,26 @@ void AgentNode::step(const msg::SensorFrame& f) {
   done_ = done_.load() || (state_tick && stack_.mission_complete());
   out.flight_done(done_.load());
   command_->write(out);
+}
+
+void AgentNode::check_guard(double t_s) {
+  const AgentStatus& s = stack_.status();
+  std::map<int, Eigen::VectorXd> leaders, in_neighbours;
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    for (const auto& [j, p] : heard_) {
+      if (cfg_.agent(j).role == Role::kLeader) leaders[j] = p;
+      if (pending_.count(j)) in_neighbours[j] = p;
+    }
+  }
+  const Eigen::VectorXd own = s.position_m.head(cfg_.team.dimension);
+  const GuardVerdict v = guard_->check(s.plan_time_s, own, leaders, in_neighbours);
+  if (!v.trip) return;
+  stack_.abort_plan();
+  std::fprintf(stderr,
+               "continuum-agent %d: guard: containment margin %.3f m, separation margin %.3f m "
+               "beyond -%.3f m at t = %.3f s: holding, then landing\n",
+               id_, v.containment_margin_m, v.separation_margin_m, cfg_.guard.margin_m, t_s);
 }
 
 void AgentNode::take_sensors(const msg::SensorFrame& f) {

@@ -16,6 +16,7 @@
 
 #include "continuum.h"
 #include "continuum/agent/flight_stack.hpp"
+#include "continuum/agent/guard.hpp"
 #include "continuum/agent/link_channel.hpp"
 #include "continuum/config.hpp"
 #include "continuum/dds/alive.hpp"
@@ -82,6 +83,8 @@ class AgentNode {
   void reject_state(int j, SampleReject r, int claimed_id);              ///< under mutex_
   void check_fingerprint(std::uint64_t theirs, const std::string& who);  ///< under mutex_
   void take_sensors(const msg::SensorFrame& f);  ///< validated mocap, attitude, IMU
+  /// Feeds the onboard guard; on its first trip the plan aborts (hold, then land).
+  void check_guard(double t_s);
   void on_state_deadline(int j);                 ///< DDS thread: j's state is late
   bool flying() const;                           ///< under mutex_: taken off, not done
 
@@ -89,6 +92,9 @@ class AgentNode {
   const TeamConfig& cfg_;
   AgentNodeOptions opt_;
   FlightStack stack_;
+  /// The onboard guard (guard.enabled), fed from the states heard.
+  std::optional<Guard> guard_;
+  std::map<int, Eigen::VectorXd> heard_;  ///< newest planar position of each agent heard
   dds::Participant& participant_;
 
   std::unique_ptr<dds::AliveToken> alive_;
