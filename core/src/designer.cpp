@@ -290,8 +290,8 @@ void limit_speed(Candidate& c, const Mission& m) {
       d.shortfall = -cl;
       d.reason = "obstacle '" + name + "': the bounding simplex (D_l = " + fmt(hover + eps) +
                  " m at hover deviation) overlaps it by " + fmt(d.shortfall) + " m in step " +
-                 std::to_string(c.wps[where + 1].step) + ": the gap is too narrow by " +
-                 fmt(d.shortfall) + " m";
+                 std::to_string(c.wps[where + 1].step) + ": the formation needs " +
+                 fmt(d.shortfall) + " m more room on that side";
     }
     return;
   }
