@@ -85,8 +85,8 @@ class AgentNode {
   void take_sensors(const msg::SensorFrame& f);  ///< validated mocap, attitude, IMU
   /// Feeds the onboard guard; on its first trip the plan aborts (hold, then land).
   void check_guard(double t_s);
-  void on_state_deadline(int j);                 ///< DDS thread: j's state is late
-  bool flying() const;                           ///< under mutex_: taken off, not done
+  void on_state_deadline(int j);  ///< DDS thread: j's state is late
+  bool flying() const;            ///< under mutex_: taken off, not done
 
   int id_;
   const TeamConfig& cfg_;
