@@ -123,7 +123,7 @@ MissionFile load_mission(const std::string& file, const std::vector<std::string>
   }
   if (auto d = mn.optional("max_duration")) m.max_duration_s = positive(*d, "s");
   if (auto r = mn.optional("reference_scale")) {
-    if (r->is_scalar() && r->as<std::string>() == "auto")
+    if (r->raw().IsScalar() && r->as<std::string>() == "auto")
       m.reference_scale.reset();
     else
       m.reference_scale = positive(*r, "");
