@@ -1,4 +1,4 @@
-# Experiment 3 (docs/theory.md section 7): a composed shear + rotation + scale
+# Experiment 3 (docs/theory.md section 9): a composed shear + rotation + scale
 # manoeuvre of the paper's team (config/five_agent.yaml conditions: global followers,
 # the calibrated indoor air), then back to the reference.
 #   build/bin/continuum-plan design config/missions/composed_manoeuvre.yaml -o /tmp/team.yaml
@@ -19,7 +19,7 @@ agents:
 mission:
   objective: min_time
   reference_scale: 1.0
-  # characterisation: absent, so the default Table 1 sweep (docs/theory.md 7.4)
+  # characterisation: absent, so the default Table 1 sweep (docs/theory.md 9.4)
   steps:
     # Q = R(40 deg) H(0.3) S(0.75): sigma_min = 0.75 (sqrt(4.09) - 0.3) / 2 = 0.6459
     - {scale: 0.75, shear: 0.3, rotate: 40, translate: [0.5, 0.5], hold: 1.0}

@@ -1,4 +1,4 @@
-# Experiment 2 (docs/theory.md section 7.5): a 12-agent team contracts, rotates 45 deg,
+# Experiment 2 (docs/theory.md section 9.5): a 12-agent team contracts, rotates 45 deg,
 # passes a gap 60 % of its reference width (the leaders' edge, 15.235 m: gap 9.141 m),
 # and expands; local followers, in the paper's outdoor wind.
 #   build/bin/continuum-plan design config/missions/gap_12.yaml -o /tmp/team.yaml
@@ -32,7 +32,7 @@ mission:
   objective: min_time
   reference_scale: 1.0
   characterisation:
-    # The wind table of config/missions/paper_local_wind.yaml (docs/theory.md 7.4).
+    # The wind table of config/missions/paper_local_wind.yaml (docs/theory.md 9.4).
     source: "bench/paper_table1 in this wind, seeds 1-3, max local deviation"
     segment_duration: 3.75
     table: [[0.0, 0.1521], [0.25, 0.2164], [0.5, 0.2847], [0.75, 0.3558], [1.0, 0.4282]]

@@ -1,4 +1,4 @@
-# Experiment 1 (docs/theory.md section 7): the paper's local-communication flight in its
+# Experiment 1 (docs/theory.md section 9): the paper's local-communication flight in its
 # wind (config/five_agent_local_wind.yaml conditions) with the plan continuum-plan designs
 # for the same goal poses: contract to 0.788, the 1 m square, expand back.
 #   build/bin/continuum-plan design config/missions/paper_local_wind.yaml -o /tmp/team.yaml
@@ -23,7 +23,7 @@ mission:
   min_speed: 0.5         # m/s
   characterisation:
     # Measured: paper_table1 --estimator derivative_filter with this simulation section,
-    # seeds 1-3, the max local deviation per v_max (docs/theory.md 7.4).
+    # seeds 1-3, the max local deviation per v_max (docs/theory.md 9.4).
     source: "bench/paper_table1 in this wind, seeds 1-3, max local deviation"
     segment_duration: 3.75
     table: [[0.0, 0.1521], [0.25, 0.2164], [0.5, 0.2847], [0.75, 0.3558], [1.0, 0.4282]]

@@ -1,4 +1,4 @@
-// Safe plans by construction (docs/theory.md section 7): from what the team
+// Safe plans by construction (docs/theory.md section 9): from what the team
 // must do (goal poses), the environment (obstacles) and the single-vehicle
 // characterisation delta(v_max), design the leaders' plan that keeps every
 // Theorem 1 condition, in local mode through the amplification bound, and
@@ -123,7 +123,7 @@ struct Design {
   double duration_s = 0.0;
 };
 
-/// Designs the plan (docs/theory.md section 7). Never throws on an infeasible
+/// Designs the plan (docs/theory.md section 9). Never throws on an infeasible
 /// mission (feasible = false with the reason); throws std::invalid_argument on
 /// malformed input (bad team, characterisation or steps).
 Design design_plan(const Mission& mission);
