@@ -1,5 +1,5 @@
 // The plan designer (core/include/continuum/designer.hpp) against cases
-// checked by hand: docs/theory.md section 7 derives the figures.
+// checked by hand: docs/theory.md section 9 derives the figures.
 #include <gtest/gtest.h>
 
 #include <cmath>

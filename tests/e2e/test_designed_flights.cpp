@@ -1,4 +1,4 @@
-// The designer's experiments (docs/theory.md section 7): each mission in
+// The designer's experiments (docs/theory.md section 9): each mission in
 // config/missions/ is designed with `continuum-plan design`, checked with
 // `continuum-plan check`, and flown in lockstep over DDS; the monitor must
 // judge every constraint held.
