@@ -228,7 +228,10 @@ Layout0 choose_layout(const Options& o, double ground_sep) {
       // A follower that stands (horizontally, in 3-D) too near a leader is
       // dropped and the next candidate taken.
       bool clash = false;
-      for (const auto& [k, i] : order) {
+      for (const auto& entry : order) {
+        // A plain name, not a structured binding: clang 14 (the fuzz build)
+        // cannot capture a binding in the lambda below.
+        const auto i = entry.second;
         if (excluded[i]) continue;
         if (std::find_if(L.followers.begin(), L.followers.end(),
                          [&](const Eigen::VectorXd& f) { return f == c[i]; }) == L.followers.end())
