@@ -173,6 +173,8 @@ TEST(PlanCli, GeneratedExamplesPassTheorem1) {
     const Result r = run("check '" + kSrc + "/config/" + f + "'");
     EXPECT_EQ(r.status, 0) << f << "\n" << r.out << r.err;
   }
+}
+
 namespace {
 
 // A mission around the paper's team, written to a temporary file.
