@@ -13,7 +13,10 @@ BUILD_DEB_PACKAGES := cmake g++ make pkg-config libfastrtps-dev libfastcdr-dev f
   libbenchmark-dev libssl-dev libtinyxml2-dev
 # clang and its runtime build the YAML loader's libFuzzer target (tests/faults).
 DEB_PACKAGES := $(BUILD_DEB_PACKAGES) python3 python3-matplotlib python3-numpy docker-compose iproute2 \
-  clang libclang-rt-14-dev docker.io debootstrap
+  clang libclang-rt-14-dev
+# The container tests (make test-docker): Docker's daemon and client, and
+# debootstrap for the base images when no registry answers.
+DOCKER_DEB_PACKAGES := docker.io debootstrap
 
 .PHONY: all deps deps-build build test test-docker demo bench format clean
 
@@ -50,6 +53,7 @@ test: build
 	cd $(BUILD) && ctest --output-on-failure --timeout 600 -LE 'docker|image-from-source'
 
 test-docker: build
+	$(call install_missing,$(DOCKER_DEB_PACKAGES))
 	cd $(BUILD) && ctest --output-on-failure --timeout 900 -L docker
 
 # The paper's pre-flight check, then its five-quadrotor flight end to end with
