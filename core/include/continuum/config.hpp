@@ -36,8 +36,8 @@ struct AgentSpec {
 
 struct TeamSpec {
   int dimension = 2;
-  double epsilon_m = 0.0;  ///< radius of the ball enclosing one vehicle
-  double delta_m = 0.0;    ///< bound on deviation from the global desired position
+  double epsilon_m = 0.0;   ///< radius of the ball enclosing one vehicle
+  double delta_m = 0.0;     ///< bound on deviation from the global desired position
   double altitude_m = 1.5;  ///< 2-D: the formation's flight altitude; 3-D: 0 (unused)
   /// 3-D only: every vehicle's ball grown by delta stays this high above the
   /// ground along the whole plan (z_HT - epsilon - delta >= min_height).
