@@ -16,14 +16,6 @@ std::pair<double, double> project(const Eigen::MatrixXd& V, const Eigen::VectorX
   return {p.minCoeff(), p.maxCoeff()};
 }
 
-double point_segment_distance(const Eigen::Vector2d& p, const Eigen::Vector2d& a,
-                              const Eigen::Vector2d& b) {
-  const Eigen::Vector2d ab = b - a;
-  const double L2 = ab.squaredNorm();
-  const double t = L2 > 0.0 ? std::clamp((p - a).dot(ab) / L2, 0.0, 1.0) : 0.0;
-  return (a + t * ab - p).norm();
-}
-
 // Edges of a 2-D polytope whose vertices are in cyclic order (a triangle is
 // cyclic in any order); a single point is one degenerate edge.
 std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>> edges2(const Eigen::MatrixXd& V) {
@@ -52,6 +44,14 @@ void check_points(const Eigen::MatrixXd& P, const char* what) {
 }
 
 }  // namespace
+
+double distance_to_segment(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                           const Eigen::VectorXd& p) {
+  const Eigen::VectorXd ab = b - a;
+  const double len2 = ab.squaredNorm();
+  const double s = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
+  return (a + s * ab - p).norm();
+}
 
 ConvexPolytope convex_polygon(const Eigen::MatrixXd& points) {
   check_points(points, "convex_polygon");
@@ -169,8 +169,8 @@ double clearance(const ConvexPolytope& a, const ConvexPolytope& b) {
   const auto ea = edges2(a.vertices), eb = edges2(b.vertices);
   for (const auto& [p0, p1] : ea)
     for (const auto& [q0, q1] : eb)
-      best = std::min({best, point_segment_distance(p0, q0, q1), point_segment_distance(p1, q0, q1),
-                       point_segment_distance(q0, p0, p1), point_segment_distance(q1, p0, p1)});
+      best = std::min({best, distance_to_segment(q0, q1, p0), distance_to_segment(q0, q1, p1),
+                       distance_to_segment(p0, p1, q0), distance_to_segment(p0, p1, q1)});
   return best;
 }
 

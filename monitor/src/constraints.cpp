@@ -5,6 +5,7 @@
 #include <string>
 
 #include "continuum/formation.hpp"
+#include "continuum/obstacles.hpp"
 #include "continuum/safety.hpp"
 
 namespace continuum::monitor {
@@ -14,14 +15,6 @@ void check_shapes(const Eigen::MatrixXd& V, const Eigen::VectorXd& p, const char
   if (V.cols() < 1 || V.rows() != V.cols() + 1 || p.size() != V.cols())
     throw std::invalid_argument(std::string(what) +
                                 ": need (n+1) x n simplex rows and an n-vector point");
-}
-
-double distance_to_segment(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
-                           const Eigen::VectorXd& p) {
-  const Eigen::VectorXd ab = b - a;
-  const double len2 = ab.squaredNorm();
-  const double s = len2 > 0.0 ? std::clamp((p - a).dot(ab) / len2, 0.0, 1.0) : 0.0;
-  return (a + s * ab - p).norm();
 }
 
 }  // namespace

@@ -45,4 +45,9 @@ ConvexPolytope point_polytope(const Eigen::VectorXd& p);
 /// true distance, so a plan judged clear is clear.
 double clearance(const ConvexPolytope& a, const ConvexPolytope& b);
 
+/// Distance (m) from point p to the segment a-b, in any dimension (a == b: to
+/// the point a).
+double distance_to_segment(const Eigen::VectorXd& a, const Eigen::VectorXd& b,
+                           const Eigen::VectorXd& p);
+
 }  // namespace continuum
