@@ -59,6 +59,9 @@ AliveWatch::~AliveWatch() {
 }
 
 void AliveWatch::on_liveliness_changed(fdds::DataReader*, const fdds::LivelinessChangedStatus& s) {
+  if (trace_enabled())
+    trace("token " + topic_ + " alive " + std::to_string(s.alive_count) + ", not alive " +
+          std::to_string(s.not_alive_count));
   // One token per topic, so alive_count is 0 or 1; an orderly exit unmatches
   // (alive_count_change -1 with not_alive unchanged), which is not a loss.
   if (s.not_alive_count_change > 0 && s.alive_count == 0) {

@@ -1,9 +1,15 @@
 #include "continuum/dds/dds.hpp"
 
 #include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+#include <fastdds/dds/log/Log.hpp>
+#include <fastdds/dds/log/StdoutErrConsumer.hpp>
 
+#include <chrono>
 #include <cstdio>
+#include <cstdlib>
+#include <sstream>
 
+#include "continuum/dds/lease.hpp"
 #include "continuum/dds/security.hpp"
 
 namespace continuum::dds {
@@ -27,7 +33,53 @@ void add_security(fdds::DomainParticipantQos& qos, const IdentityFiles& f) {
   props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 
+std::string& trace_name() {
+  static std::string name;
+  return name;
+}
+
+std::string prefix_of(const eprosima::fastrtps::rtps::GUID_t& guid) {
+  std::ostringstream os;
+  os << guid.guidPrefix;
+  return os.str();
+}
+
+/// Participant-level discovery and authentication events, for trace().
+class Tracer : public fdds::DomainParticipantListener {
+ public:
+  void on_participant_discovery(fdds::DomainParticipant*,
+                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+    using I = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    const char* what = info.status == I::DISCOVERED_PARTICIPANT  ? "discovered"
+                       : info.status == I::CHANGED_QOS_PARTICIPANT ? "changed"
+                       : info.status == I::REMOVED_PARTICIPANT     ? "removed"
+                                                                   : "dropped";
+    trace(std::string(what) + " participant " + info.info.m_participantName.to_string() + " " +
+          prefix_of(info.info.m_guid));
+  }
+  void onParticipantAuthentication(
+      fdds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
+    using I = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo;
+    trace(std::string(info.status == I::AUTHORIZED_PARTICIPANT ? "authorized" : "UNAUTHORIZED") +
+          " participant " + prefix_of(info.guid));
+  }
+};
+
 }  // namespace
+
+bool trace_enabled() {
+  static const bool on = std::getenv("CONTINUUM_DDS_TRACE") != nullptr;
+  return on;
+}
+
+void trace(const std::string& what) {
+  if (!trace_enabled()) return;
+  const double t = std::chrono::duration<double>(
+                       std::chrono::system_clock::now().time_since_epoch())
+                       .count();
+  std::fprintf(stderr, "continuum-dds %s %.3f s: %s\n", trace_name().c_str(), t, what.c_str());
+}
 
 Participant::Participant(int domain_id, const std::string& name, const std::string& security_dir)
     : domain_id_(domain_id) {
@@ -45,8 +97,27 @@ Participant::Participant(int domain_id, const std::string& name, const std::stri
     if (const std::string err = check_identity(files, domain_id, {}); !err.empty())
       throw DdsError("DDS Security: " + err);
     add_security(qos, files);
+    auto& lease = qos.wire_protocol().builtin.discovery_config.leaseDuration;
+    const double profile_s = static_cast<double>(lease.to_ns()) * 1e-9;
+    if (const double s = participant_lease_s(profile_s, true); s > profile_s) lease = duration(s);
   }
-  participant_ = factory->create_participant(domain_id, qos);
+  if (trace_enabled()) {
+    trace_name() = name;
+    tracer_ = std::make_unique<Tracer>();
+    // Fast DDS's warnings only on request: under security they come by the
+    // thousand per second while keys are exchanged ("No key material yet").
+    if (std::string(std::getenv("CONTINUUM_DDS_TRACE")) == "fastdds") {
+      eprosima::fastdds::dds::Log::ClearConsumers();
+      eprosima::fastdds::dds::Log::RegisterConsumer(
+          std::make_unique<eprosima::fastdds::dds::StdoutErrConsumer>());
+      eprosima::fastdds::dds::Log::SetVerbosity(eprosima::fastdds::dds::Log::Warning);
+    }
+  }
+  participant_ = factory->create_participant(domain_id, qos, tracer_.get(),
+                                             fdds::StatusMask::none());
+  if (trace_enabled())
+    trace("participant " + prefix_of(participant_ ? participant_->guid()
+                                                  : eprosima::fastrtps::rtps::GUID_t()));
   if (!participant_)
     throw DdsError("cannot create DDS participant on domain " + std::to_string(domain_id));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);

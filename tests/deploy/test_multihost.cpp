@@ -93,11 +93,7 @@ TEST_F(MultiHost, FiveAgentFlightOverUdpMulticastDiscovery) {
 
 // DDS Security across the namespaces: authenticated, access-controlled and
 // encrypted over UDP (a PKI made by the launcher for the run; docs/security.md).
-// DISABLED_ in make test: a secured team sometimes never finishes matching
-// (one pair of participants never completes its handshake; docs/security.md
-// "Known problems"), so a run fails on it now and then. Run it with
-// --gtest_also_run_disabled_tests.
-TEST_F(MultiHost, DISABLED_FiveAgentSecuredFlightOverUdp) {
+TEST_F(MultiHost, FiveAgentSecuredFlightOverUdp) {
   TestNetwork net(roles(false), true);
   const json j = fly(net, false, {"--secure"});
   expect_held_with_traffic(j, net);

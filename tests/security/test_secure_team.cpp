@@ -188,22 +188,14 @@ json fly_with_intruders(const std::string& config, const std::vector<std::string
 
 // The paper's five-agent flight, secured: every constraint held, and the very
 // flight of the unsecured run although vehicle 1's commands were forged throughout.
-// DISABLED_ in make test: a secured team sometimes never finishes matching
-// (one pair of participants never completes its handshake; docs/security.md
-// "Known problems"), so a run fails on it now and then. Run it with
-// --gtest_also_run_disabled_tests.
-TEST(SecureTeam, DISABLED_PaperFlightHoldsAndEqualsUnsecuredWhileIntrudersGetNothing) {
+TEST(SecureTeam, PaperFlightHoldsAndEqualsUnsecuredWhileIntrudersGetNothing) {
   const json j = fly_with_intruders("config/five_agent.yaml", {});
   EXPECT_TRUE(j["monitor"]["held"].get<bool>());
 }
 
 // Local mode: the followers fly on their in-neighbours' states, leader 1's
 // among them, forged all along; they keep flying on the real ones.
-// DISABLED_ in make test: a secured team sometimes never finishes matching
-// (one pair of participants never completes its handshake; docs/security.md
-// "Known problems"), so a run fails on it now and then. Run it with
-// --gtest_also_run_disabled_tests.
-TEST(SecureTeam, DISABLED_FollowersFlyOnTheirRealInNeighboursWhileIntrudersForgeOne) {
+TEST(SecureTeam, FollowersFlyOnTheirRealInNeighboursWhileIntrudersForgeOne) {
   fly_with_intruders("config/five_agent_local_wind.yaml", {});
 }
 
@@ -226,11 +218,7 @@ TEST(SecureTeam, AnIdentityWritesOnlyItsOwnTopics) {
 
 // A monitor that joins a secured real-time flight, several times over, is
 // authenticated each time and receives every agent's states.
-// DISABLED_ in make test: a secured team sometimes never finishes matching
-// (one pair of participants never completes its handshake; docs/security.md
-// "Known problems"), so a run fails on it now and then. Run it with
-// --gtest_also_run_disabled_tests.
-TEST(SecureTeam, DISABLED_MonitorRejoiningARealTimeFlightIsServedEachTime) {
+TEST(SecureTeam, MonitorRejoiningARealTimeFlightIsServedEachTime) {
   TeamPki team;
   auto args = launch_args("config/five_agent.yaml");
   // This test is about authentication: a loaded machine must not land the

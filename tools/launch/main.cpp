@@ -169,6 +169,9 @@ class Launcher {
   void spawn(Run& r, int domain, const std::string& bin_dir, const std::string& dds_profile,
              const cl::Deployment& dep);
   void wait_until_ready(Run& r, int domain);
+  /// Pumps the children's output for `timeout`; false (and the run ended
+  /// early) when a child exited or an interrupt came before the flight.
+  bool pump_before_flight(Run& r, cl::Clock::duration timeout);
   void supervise(Run& r);
   int tear_down(Run& r, const std::string& bin_dir);
 
@@ -293,6 +296,24 @@ void Launcher::spawn(Run& r, int domain, const std::string& bin_dir, const std::
   }
 }
 
+bool Launcher::pump_before_flight(Run& r, cl::Clock::duration timeout) {
+  auto ev = team_.step(timeout, &signals_);
+  if (std::any_of(ev.signals.begin(), ev.signals.end(), is_interrupt)) {
+    r.outcome = cl::Outcome::kInterrupted;
+    interrupted_ = true;
+    r.ended_early = true;
+    return false;
+  }
+  if (!ev.exited.empty()) {
+    r.outcome = cl::Outcome::kChildFailed;
+    say(ev.exited.front()->name() + " " + ev.exited.front()->status().describe() +
+        " before the flight started; tearing the team down");
+    r.ended_early = true;
+    return false;
+  }
+  return true;
+}
+
 // Waits until the monitor has matched the team, then sends the MissionCommand.
 void Launcher::wait_until_ready(Run& r, int domain) {
   // The monitor must see the flight from its first sample: in lockstep nothing
@@ -307,20 +328,7 @@ void Launcher::wait_until_ready(Run& r, int domain) {
         r.failure = "the monitor did not match the team within " + std::to_string(match_s) + " s";
         break;
       }
-      auto ev = team_.step(std::chrono::milliseconds(20), &signals_);
-      if (std::any_of(ev.signals.begin(), ev.signals.end(), is_interrupt)) {
-        r.outcome = cl::Outcome::kInterrupted;
-        interrupted_ = true;
-        r.ended_early = true;
-        break;
-      }
-      if (!ev.exited.empty()) {
-        r.outcome = cl::Outcome::kChildFailed;
-        say(ev.exited.front()->name() + " " + ev.exited.front()->status().describe() +
-            " before the flight started; tearing the team down");
-        r.ended_early = true;
-        break;
-      }
+      if (!pump_before_flight(r, std::chrono::milliseconds(20))) break;
     }
   }
 
@@ -341,9 +349,12 @@ void Launcher::wait_until_ready(Run& r, int domain) {
       const auto match_deadline =
           cl::Clock::now() + std::chrono::duration_cast<cl::Clock::duration>(
                                  std::chrono::duration<double>(match_wait_s));
+      // Pumping, not sleeping: a child blocked on a full stdout/stderr pipe
+      // sends nothing, and once its peers' leases expire on their side only,
+      // Fast DDS 2.9.1 never authenticates it again (docs/security.md).
       while (static_cast<std::size_t>(r.writer->matched()) < expected &&
              cl::Clock::now() < match_deadline)
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        if (!pump_before_flight(r, std::chrono::milliseconds(10))) return;
       if (opt_.time_mode == continuum::TimeMode::kRealtime)
         for (const auto& a : cfg_.agents)
           r.state_readers.push_back(std::make_unique<StateReader>(

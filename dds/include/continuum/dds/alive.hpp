@@ -66,6 +66,9 @@ class AliveWatch : private fdds::DataReaderListener {
   void on_subscription_matched(fdds::DataReader*,
                                const fdds::SubscriptionMatchedStatus& s) override {
     matched_.store(s.current_count);
+    if (trace_enabled())
+      trace("token reader " + topic_ + " matched " + std::to_string(s.current_count) +
+            " writer(s)");
   }
   void on_requested_incompatible_qos(fdds::DataReader*,
                                      const fdds::RequestedIncompatibleQosStatus& s) override;

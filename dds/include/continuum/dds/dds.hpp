@@ -4,6 +4,7 @@
 #pragma once
 
 #include <fastdds/dds/domain/DomainParticipant.hpp>
+#include <fastdds/dds/domain/DomainParticipantListener.hpp>
 #include <fastdds/dds/publisher/DataWriter.hpp>
 #include <fastdds/dds/publisher/DataWriterListener.hpp>
 #include <fastdds/dds/publisher/Publisher.hpp>
@@ -44,6 +45,14 @@ enum class Qos {
   /// Commands for late joiners too (mission start): reliable, transient local, keep last 1.
   kLatched,
 };
+
+/// CONTINUUM_DDS_TRACE set (to anything): every participant of this process
+/// says on stderr, stamped with the wall clock, which participants it
+/// discovers and authenticates and when each endpoint's match count changes,
+/// and Fast DDS's own warnings go to stderr too. For diagnosing discovery.
+bool trace_enabled();
+/// One trace line (when tracing): "continuum-dds <process> <t> s: <what>".
+void trace(const std::string& what);
 
 /// The process's single DomainParticipant (the design's "one per process").
 class Participant {
@@ -87,6 +96,7 @@ class Participant {
   fdds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::map<std::string, fdds::Topic*> topics_;
+  std::unique_ptr<fdds::DomainParticipantListener> tracer_;
 };
 
 /// A DEADLINE on a periodic stream (docs/reliability.md), wall clock. Writer
@@ -119,6 +129,8 @@ class MatchCounter : public fdds::DataWriterListener {
   explicit MatchCounter(std::string topic = {}) : topic_(std::move(topic)) {}
   void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override {
     matched_.store(s.current_count);
+    if (trace_enabled())
+      trace("writer " + topic_ + " matched " + std::to_string(s.current_count) + " reader(s)");
   }
   void on_offered_deadline_missed(fdds::DataWriter*,
                                   const fdds::OfferedDeadlineMissedStatus&) override {
@@ -219,6 +231,8 @@ class Reader : private fdds::DataReaderListener {
   void on_subscription_matched(fdds::DataReader*,
                                const fdds::SubscriptionMatchedStatus& s) override {
     matched_.store(s.current_count);
+    if (trace_enabled())
+      trace("reader " + topic_ + " matched " + std::to_string(s.current_count) + " writer(s)");
   }
 
   using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
