@@ -64,6 +64,7 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
   if (me.role == Role::kFollower && cfg.team.follower_mode == FollowerMode::kLocal) {
     for (int j : me.neighbors) {
       pending_[j];
+      awaited_.insert(j);
       links_.emplace(j, LinkChannel(cfg.faults.neighbor_link, cfg.sim.seed, j, id));
       neighbors_.push_back(
           std::make_unique<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>(
@@ -73,22 +74,25 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
       watch_teammate(j);
     }
   }
-  // Every leader's state, to notice a lost leader: its states stop. (Not a
-  // lockstep input: nothing waits for them, and the limit below is 100 ticks.)
+  // Every leader's state, to notice a lost leader: its states stop. A lockstep
+  // input like an in-neighbour's (the loss rule and the guard must see the
+  // same states in every run, however late the wall clock delivers them).
   // A leader among the in-neighbours is watched by its in-neighbour reader.
   for (int l : cfg.leader_ids()) {
-    if (l == id || pending_.count(l)) continue;
+    if (l == id) continue;
+    awaited_.insert(l);
+    if (pending_.count(l)) continue;
     leaders_.push_back(std::make_unique<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>(
         participant_, dds::topics::state(l), dds::Qos::kLossless,
         [this, l](const msg::AgentState& s) {
           const StateSample sample = dds::state_sample_from_msg(s);
           if (check_state(sample, l, team_ids_, cfg_.faults.samples, std::nullopt)) return;
           std::lock_guard<std::mutex> lock(mutex_);
-          leader_stamp_[l] = std::max(leader_stamp_[l], sample.stamp_s);
-          heard_[l] = sample.position_m.head(cfg_.team.dimension);
+          heard(l, s.tick(), sample);
           silent_.erase(l);
         },
         dds::Watch{state_deadline, [this, l] { on_state_deadline(l); }}));
+    watch_teammate(l);
   }
   mission_ = std::make_unique<dds::Reader<msg::MissionCommand, msg::MissionCommandPubSubType>>(
       participant_, dds::topics::mission(), dds::Qos::kLatched,
@@ -108,7 +112,8 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
           // mission command is in, no backlog): saves a thread hop per tick on
           // the lockstep critical path. Otherwise the run() thread takes it, so
           // waiting never blocks Fast DDS's receive thread.
-          const bool inline_ok = pending_.empty() && mission_cmd_ && frames_.empty() && running_;
+          const bool inline_ok = mission_cmd_ && frames_.empty() && running_ &&
+                                 (!lockstep() || f.tick() == 0 || states_in(state_tick_before(f)));
           if (!inline_ok) {
             frames_.push_back(f);
             cv_.notify_all();
@@ -237,16 +242,10 @@ void AgentNode::on_neighbor_sample(int j, const msg::AgentState& s) {
     return;
   }
   check_fingerprint(s.config_fingerprint(), "agent " + std::to_string(j));
-  if (cfg_.agent(j).role == Role::kLeader)
-    leader_stamp_[j] = std::max(leader_stamp_[j], sample.stamp_s);
-  heard_[j] = sample.position_m.head(cfg_.team.dimension);
-  dead_neighbors_.erase(j);
-  tokens_.erase(j);
-  silent_.erase(j);
   // Received, so the lockstep wait for this tick is over either way; the
   // impaired link then decides whether the stack ever sees it.
-  latest_tick_[j] = s.tick();
-  cv_.notify_all();
+  heard(j, s.tick(), sample);
+  silent_.erase(j);
   LinkChannel& link = links_.at(j);
   if (!link.keep(sample.stamp_s)) return;
   release_[j].push_back(link.release_time(sample.stamp_s));
@@ -259,44 +258,70 @@ void AgentNode::on_neighbor_sample(int j, const msg::AgentState& s) {
   pending_[j].emplace_back(s.tick(), n);
 }
 
-void AgentNode::feed_neighbors(std::uint64_t up_to_tick, double now_s,
-                               std::unique_lock<std::mutex>& lock) {
-  if (lockstep() && !pending_.empty()) {
-    // Deterministic lockstep: every in-neighbour's state of the last state tick
-    // before this one must be in before the setpoint is formed.
+void AgentNode::heard(int j, std::uint64_t tick, const StateSample& sample) {
+  heard_queue_[j].push_back({tick, sample.stamp_s, sample.position_m.head(cfg_.team.dimension)});
+  dead_neighbors_.erase(j);
+  tokens_.erase(j);
+  latest_tick_[j] = std::max(latest_tick_[j], tick);
+  cv_.notify_all();
+}
+
+std::uint64_t AgentNode::state_tick_before(const msg::SensorFrame& f) const {
+  return last_state_tick(f.tick() - 1, cfg_.sim.control_rate_hz, cfg_.sim.mocap.rate_hz);
+}
+
+bool AgentNode::states_in(std::uint64_t up_to_tick) {
+  // A teammate whose token has stayed lost that long is dead, not stalled.
+  for (const auto& [j, token] : tokens_)
+    if (token.dead(wall_s(Clock::now()))) dead_neighbors_.insert(j);
+  for (int j : awaited_) {
+    // A teammate that died sends nothing more: waiting for it would only
+    // slow the team; its state goes stale (the stack falls back, a leader
+    // is taken for lost).
+    if (dead_neighbors_.count(j)) continue;
+    auto it = latest_tick_.find(j);
+    if (it == latest_tick_.end() || it->second < up_to_tick) return false;
+  }
+  return true;
+}
+
+void AgentNode::sync_states(std::uint64_t up_to_tick, std::unique_lock<std::mutex>& lock) {
+  if (lockstep() && !awaited_.empty()) {
+    // Deterministic lockstep: every awaited teammate's state of the last state
+    // tick before this one must be in before this tick uses any.
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(opt_.neighbor_wait_s));
-    auto have_all = [&] {
-      // A teammate whose token has stayed lost that long is dead, not stalled.
-      for (const auto& [j, token] : tokens_)
-        if (token.dead(wall_s(Clock::now()))) dead_neighbors_.insert(j);
-      for (const auto& [j, q] : pending_) {
-        // A teammate that died sends nothing more: waiting for it would only
-        // slow the team; its state goes stale and the stack falls back.
-        if (dead_neighbors_.count(j)) continue;
-        auto it = latest_tick_.find(j);
-        if (it == latest_tick_.end() || it->second < up_to_tick) return false;
-      }
-      return true;
-    };
-    bool ready = have_all();
+    bool ready = states_in(up_to_tick);
     // Woken by samples and token changes, and every 50 ms for a loss to be
     // confirmed.
     while (!ready && Clock::now() < deadline) {
       cv_.wait_until(lock, std::min(deadline, Clock::now() + std::chrono::milliseconds(50)));
-      ready = have_all();
+      ready = states_in(up_to_tick);
     }
     if (!ready) {
       ++neighbor_timeouts_;
       // Silent for the whole wait: treated as dead until it is heard again,
       // so the team is not slowed by a teammate that will never answer
       // (DDS liveliness says so sooner, when it reports the loss).
-      for (const auto& [j, q] : pending_) {
+      for (int j : awaited_) {
         auto it = latest_tick_.find(j);
         if (it == latest_tick_.end() || it->second < up_to_tick) dead_neighbors_.insert(j);
       }
     }
   }
+  // What the loss rule and the guard know of each teammate: in lockstep only
+  // the states of this tick's past, in the order they were sent.
+  for (auto& [j, q] : heard_queue_) {
+    while (!q.empty() && (!lockstep() || q.front().tick <= up_to_tick)) {
+      if (cfg_.agent(j).role == Role::kLeader)
+        leader_stamp_[j] = std::max(leader_stamp_[j], q.front().stamp_s);
+      heard_[j] = q.front().position_m;
+      q.pop_front();
+    }
+  }
+}
+
+void AgentNode::feed_neighbors(std::uint64_t up_to_tick, double now_s) {
   for (auto& [j, q] : pending_) {
     std::deque<double>& release = release_[j];
     // In arrival order, as a serial radio link delivers: a delayed sample
@@ -331,6 +356,7 @@ void AgentNode::step(const msg::SensorFrame& f) {
     // it happened to arrive in, so no tick is answered before it is here.
     while (lockstep() && !mission_cmd_ && !stop_->load())
       cv_.wait_for(lock, std::chrono::milliseconds(50));
+    if (f.tick() > 0) sync_states(state_tick_before(f), lock);
     if (mission_cmd_ && !mismatch_) {
       const msg::MissionCommand& m = *mission_cmd_;
       if (!started_mission_) {
@@ -374,11 +400,7 @@ void AgentNode::step(const msg::SensorFrame& f) {
                      "heard again\n",
                      id_, j, dds::state_deadline_s(cfg_), t);
       }
-    if (f.tick() > 0) {
-      const double rate = cfg_.sim.control_rate_hz;
-      const double state_rate = cfg_.sim.mocap.rate_hz;
-      feed_neighbors(last_state_tick(f.tick() - 1, rate, state_rate), t, lock);
-    }
+    if (f.tick() > 0) feed_neighbors(state_tick_before(f), t);
   }
   take_sensors(f);
   const MotorCommand cmd = stack_.update(t, last_imu_);

@@ -11,7 +11,7 @@
 //          continuum/mission                   kLatched
 //          continuum/agent/<j>/state           kLossless, in-neighbours j (local mode)
 //                                              and every other leader
-//          continuum/agent/<j>/alive           in-neighbours' tokens
+//          continuum/agent/<j>/alive           in-neighbours' and other leaders' tokens
 //          continuum/sim/alive                 the simulator's token
 #pragma once
 
@@ -60,10 +60,12 @@ class AgentNode {
 
   const FlightStack& stack() const { return stack_; }
   std::uint64_t neighbor_waits_timed_out() const { return neighbor_timeouts_; }
-  /// True once every in-neighbour state reader has matched its writer (at once
-  /// for an agent that subscribes to none: a leader, or a follower in global mode).
+  /// True once every state reader whose samples a lockstep step waits for
+  /// (the in-neighbours' and the other leaders') has matched its writer.
   bool in_neighbours_matched() const {
     for (const auto& r : neighbors_)
+      if (r->matched() < 1) return false;
+    for (const auto& r : leaders_)
       if (r->matched() < 1) return false;
     return true;
   }
@@ -90,16 +92,29 @@ class AgentNode {
  private:
   void handle(const msg::SensorFrame& f);  ///< dedupe, then step; serialised
   void step(const msg::SensorFrame& f);
-  void feed_neighbors(std::uint64_t up_to_tick, double now_s, std::unique_lock<std::mutex>& lock);
   void publish_state(std::uint64_t tick);
-  void on_neighbor_sample(int j, const msg::AgentState& s);              ///< DDS thread
+  void on_neighbor_sample(int j, const msg::AgentState& s);  ///< DDS thread
+  /// Under mutex_: teammate j's state of `tick` arrived (in-neighbour or leader).
+  void heard(int j, std::uint64_t tick, const StateSample& sample);
+  /// The last state tick before frame f's tick: the states f's step may use.
+  std::uint64_t state_tick_before(const msg::SensorFrame& f) const;
+  /// Under mutex_: every awaited teammate not taken for dead has sent its
+  /// state of up_to_tick (or a later one).
+  bool states_in(std::uint64_t up_to_tick);
+  /// Under mutex_: in lockstep, waits (at most the neighbour wait, wall) for
+  /// states_in(up_to_tick); then hands the states heard up to that tick (all
+  /// of them in real time) to the loss rule and the guard.
+  void sync_states(std::uint64_t up_to_tick, std::unique_lock<std::mutex>& lock);
+  /// Under mutex_: in-neighbours' states up to up_to_tick (lockstep) to the
+  /// stack, through each one's impaired link.
+  void feed_neighbors(std::uint64_t up_to_tick, double now_s);
   void reject_state(int j, SampleReject r, int claimed_id);              ///< under mutex_
   void check_fingerprint(std::uint64_t theirs, const std::string& who);  ///< under mutex_
   void take_sensors(const msg::SensorFrame& f);  ///< validated mocap, attitude, IMU
   /// Feeds the onboard guard; on its first trip the plan aborts (hold, then land).
   void check_guard(double t_s);
-  void on_state_deadline(int j);                 ///< DDS thread: j's state is late
-  bool flying() const;                           ///< under mutex_: taken off, not done
+  void on_state_deadline(int j);  ///< DDS thread: j's state is late
+  bool flying() const;            ///< under mutex_: taken off, not done
   bool lockstep() const { return opt_.time_mode == TimeMode::kLockstep; }
 
   int id_;
@@ -108,7 +123,19 @@ class AgentNode {
   FlightStack stack_;
   /// The onboard guard (guard.enabled), fed from the states heard.
   std::optional<Guard> guard_;
-  std::map<int, Eigen::VectorXd> heard_;  ///< newest planar position of each agent heard
+  /// Under mutex_: newest position of each teammate heard, as sync_states
+  /// hands them on (the guard's input).
+  std::map<int, Eigen::VectorXd> heard_;
+  struct Heard {
+    std::uint64_t tick = 0;
+    double stamp_s = 0.0;
+    Eigen::VectorXd position_m;
+  };
+  /// Under mutex_: states received and not yet handed on by sync_states.
+  std::map<int, std::deque<Heard>> heard_queue_;
+  /// In-neighbours and the other leaders: whose states of each state tick a
+  /// lockstep step waits for.
+  std::set<int> awaited_;
   dds::Participant& participant_;
 
   std::unique_ptr<dds::AliveToken> alive_;
@@ -126,7 +153,7 @@ class AgentNode {
   std::deque<msg::SensorFrame> frames_;
   /// Per in-neighbour: received states not yet given to the stack, as (tick, state).
   std::map<int, std::deque<std::pair<std::uint64_t, NeighborState>>> pending_;
-  std::map<int, std::uint64_t> latest_tick_;  ///< newest tick received per in-neighbour
+  std::map<int, std::uint64_t> latest_tick_;  ///< newest tick received per awaited teammate
   std::optional<msg::MissionCommand> mission_cmd_;
   bool started_mission_ = false;
   bool took_off_ = false;

@@ -28,8 +28,9 @@ double seconds(std::chrono::steady_clock::time_point t) {
 
 // --matched-file: the discovery benchmark's end point for this agent. Written
 // (to a temp name, then renamed, so a reader never sees half a file) once every
-// in-neighbour reader has matched; steady_clock is CLOCK_MONOTONIC, common to
-// all processes of one machine, the unix time compares across machines.
+// state reader a lockstep step waits for (in-neighbours, other leaders) has
+// matched; steady_clock is CLOCK_MONOTONIC, common to all processes of one machine, the unix time
+// compares across machines.
 void report_matched(std::stop_token stop, const continuum::agent::AgentNode& node, int id,
                     const std::string& path, std::chrono::steady_clock::time_point started) {
   while (!stop.stop_requested() && !node.in_neighbours_matched())

@@ -6,3 +6,5 @@ continuum_test(test_e2e_five SOURCES test_five_flight.cpp run.cpp
   LIBS nlohmann_json::nlohmann_json LABELS e2e SERIAL)
 continuum_test(test_e2e_designed SOURCES test_designed_flights.cpp run.cpp
   LIBS nlohmann_json::nlohmann_json LABELS e2e SERIAL)
+continuum_test(test_e2e_teams SOURCES test_team_flights.cpp run.cpp
+  LIBS nlohmann_json::nlohmann_json LABELS e2e SERIAL)
