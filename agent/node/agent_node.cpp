@@ -25,6 +25,7 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
       cfg_(cfg),
       opt_(opt),
       stack_(id, cfg),
+      sync_(health_limits(cfg.faults, opt.time_mode).confirm_s),
       participant_(participant),
       limits_(health_limits(cfg.faults, opt.time_mode)),
       sim_health_(limits_) {
@@ -48,10 +49,9 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
         participant_, dds::topics::alive(j), lease_s, [this, j](bool alive) {
           std::lock_guard<std::mutex> lock(mutex_);
           if (alive) {
-            dead_neighbors_.erase(j);
-            tokens_.erase(j);
+            sync_.token_regained(j);
           } else {
-            tokens_.try_emplace(j, limits_.confirm_s).first->second.lost(wall_s(Clock::now()));
+            sync_.token_lost(j, wall_s(Clock::now()));
             std::fprintf(stderr, "continuum-agent %d: agent %d: liveliness lost (%.3f s lease)\n",
                          id_, j, cfg_.faults.liveliness_lease_s);
           }
@@ -64,7 +64,7 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
   if (me.role == Role::kFollower && cfg.team.follower_mode == FollowerMode::kLocal) {
     for (int j : me.neighbors) {
       pending_[j];
-      awaited_.insert(j);
+      sync_.await(j);
       links_.emplace(j, LinkChannel(cfg.faults.neighbor_link, cfg.sim.seed, j, id));
       neighbors_.push_back(
           std::make_unique<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>(
@@ -80,7 +80,7 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
   // A leader among the in-neighbours is watched by its in-neighbour reader.
   for (int l : cfg.leader_ids()) {
     if (l == id) continue;
-    awaited_.insert(l);
+    sync_.await(l);
     if (pending_.count(l)) continue;
     leaders_.push_back(std::make_unique<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>(
         participant_, dds::topics::state(l), dds::Qos::kLossless,
@@ -113,7 +113,8 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
           // the lockstep critical path. Otherwise the run() thread takes it, so
           // waiting never blocks Fast DDS's receive thread.
           const bool inline_ok = mission_cmd_ && frames_.empty() && running_ &&
-                                 (!lockstep() || f.tick() == 0 || states_in(state_tick_before(f)));
+                                 (!lockstep() || f.tick() == 0 ||
+                                  sync_.ready(state_tick_before(f), wall_s(Clock::now())));
           if (!inline_ok) {
             frames_.push_back(f);
             cv_.notify_all();
@@ -259,10 +260,7 @@ void AgentNode::on_neighbor_sample(int j, const msg::AgentState& s) {
 }
 
 void AgentNode::heard(int j, std::uint64_t tick, const StateSample& sample) {
-  heard_queue_[j].push_back({tick, sample.stamp_s, sample.position_m.head(cfg_.team.dimension)});
-  dead_neighbors_.erase(j);
-  tokens_.erase(j);
-  latest_tick_[j] = std::max(latest_tick_[j], tick);
+  sync_.heard(j, tick, sample.stamp_s, sample.position_m.head(cfg_.team.dimension));
   cv_.notify_all();
 }
 
@@ -270,54 +268,28 @@ std::uint64_t AgentNode::state_tick_before(const msg::SensorFrame& f) const {
   return last_state_tick(f.tick() - 1, cfg_.sim.control_rate_hz, cfg_.sim.mocap.rate_hz);
 }
 
-bool AgentNode::states_in(std::uint64_t up_to_tick) {
-  // A teammate whose token has stayed lost that long is dead, not stalled.
-  for (const auto& [j, token] : tokens_)
-    if (token.dead(wall_s(Clock::now()))) dead_neighbors_.insert(j);
-  for (int j : awaited_) {
-    // A teammate that died sends nothing more: waiting for it would only
-    // slow the team; its state goes stale (the stack falls back, a leader
-    // is taken for lost).
-    if (dead_neighbors_.count(j)) continue;
-    auto it = latest_tick_.find(j);
-    if (it == latest_tick_.end() || it->second < up_to_tick) return false;
-  }
-  return true;
-}
-
 void AgentNode::sync_states(std::uint64_t up_to_tick, std::unique_lock<std::mutex>& lock) {
-  if (lockstep() && !awaited_.empty()) {
-    // Deterministic lockstep: every awaited teammate's state of the last state
-    // tick before this one must be in before this tick uses any.
+  if (lockstep() && !sync_.awaited().empty()) {
     const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(
                                              std::chrono::duration<double>(opt_.neighbor_wait_s));
-    bool ready = states_in(up_to_tick);
-    // Woken by samples and token changes, and every 50 ms for a loss to be
-    // confirmed.
-    while (!ready && Clock::now() < deadline) {
+    auto ready = [&] { return sync_.ready(up_to_tick, wall_s(Clock::now())); };
+    // Woken by samples and token changes, and every 50 ms for a token's loss
+    // to be confirmed.
+    bool in = ready();
+    while (!in && Clock::now() < deadline) {
       cv_.wait_until(lock, std::min(deadline, Clock::now() + std::chrono::milliseconds(50)));
-      ready = states_in(up_to_tick);
+      in = ready();
     }
-    if (!ready) {
+    if (!in) {
       ++neighbor_timeouts_;
-      // Silent for the whole wait: treated as dead until it is heard again,
-      // so the team is not slowed by a teammate that will never answer
-      // (DDS liveliness says so sooner, when it reports the loss).
-      for (int j : awaited_) {
-        auto it = latest_tick_.find(j);
-        if (it == latest_tick_.end() || it->second < up_to_tick) dead_neighbors_.insert(j);
-      }
+      sync_.give_up(up_to_tick);
     }
   }
-  // What the loss rule and the guard know of each teammate: in lockstep only
-  // the states of this tick's past, in the order they were sent.
-  for (auto& [j, q] : heard_queue_) {
-    while (!q.empty() && (!lockstep() || q.front().tick <= up_to_tick)) {
-      if (cfg_.agent(j).role == Role::kLeader)
-        leader_stamp_[j] = std::max(leader_stamp_[j], q.front().stamp_s);
-      heard_[j] = q.front().position_m;
-      q.pop_front();
-    }
+  for (const StateSync::Heard& h :
+       sync_.release(lockstep() ? std::optional(up_to_tick) : std::nullopt)) {
+    if (cfg_.agent(h.id).role == Role::kLeader)
+      leader_stamp_[h.id] = std::max(leader_stamp_[h.id], h.stamp_s);
+    heard_[h.id] = h.position_m;
   }
 }
 

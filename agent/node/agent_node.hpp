@@ -30,6 +30,7 @@
 #include "continuum/agent/flight_stack.hpp"
 #include "continuum/agent/guard.hpp"
 #include "continuum/agent/link_channel.hpp"
+#include "continuum/agent/state_sync.hpp"
 #include "continuum/config.hpp"
 #include "continuum/dds/alive.hpp"
 #include "continuum/dds/dds.hpp"
@@ -98,9 +99,6 @@ class AgentNode {
   void heard(int j, std::uint64_t tick, const StateSample& sample);
   /// The last state tick before frame f's tick: the states f's step may use.
   std::uint64_t state_tick_before(const msg::SensorFrame& f) const;
-  /// Under mutex_: every awaited teammate not taken for dead has sent its
-  /// state of up_to_tick (or a later one).
-  bool states_in(std::uint64_t up_to_tick);
   /// Under mutex_: in lockstep, waits (at most the neighbour wait, wall) for
   /// states_in(up_to_tick); then hands the states heard up to that tick (all
   /// of them in real time) to the loss rule and the guard.
@@ -126,16 +124,8 @@ class AgentNode {
   /// Under mutex_: newest position of each teammate heard, as sync_states
   /// hands them on (the guard's input).
   std::map<int, Eigen::VectorXd> heard_;
-  struct Heard {
-    std::uint64_t tick = 0;
-    double stamp_s = 0.0;
-    Eigen::VectorXd position_m;
-  };
-  /// Under mutex_: states received and not yet handed on by sync_states.
-  std::map<int, std::deque<Heard>> heard_queue_;
-  /// In-neighbours and the other leaders: whose states of each state tick a
-  /// lockstep step waits for.
-  std::set<int> awaited_;
+  /// Under mutex_: the lockstep inputs (in-neighbours, other leaders).
+  StateSync sync_;
   dds::Participant& participant_;
 
   std::unique_ptr<dds::AliveToken> alive_;
@@ -153,7 +143,6 @@ class AgentNode {
   std::deque<msg::SensorFrame> frames_;
   /// Per in-neighbour: received states not yet given to the stack, as (tick, state).
   std::map<int, std::deque<std::pair<std::uint64_t, NeighborState>>> pending_;
-  std::map<int, std::uint64_t> latest_tick_;  ///< newest tick received per awaited teammate
   std::optional<msg::MissionCommand> mission_cmd_;
   bool started_mission_ = false;
   bool took_off_ = false;
@@ -180,10 +169,7 @@ class AgentNode {
   std::vector<std::unique_ptr<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>> leaders_;
   std::map<int, double> leader_stamp_;  ///< under mutex_
   std::optional<int> lost_leader_;
-  std::set<int> dead_neighbors_;  ///< under mutex_: in-neighbours taken for dead
   HealthLimits limits_;
-  /// Under mutex_: in-neighbours' tokens reported lost (dead once confirmed).
-  std::map<int, TokenHealth> tokens_;
   std::vector<std::unique_ptr<dds::AliveWatch>> watches_;  ///< in-neighbours' liveliness
   std::unique_ptr<dds::AliveWatch> sim_alive_;
   /// Under mutex_: teammates whose state DEADLINE passed with --realtime and
