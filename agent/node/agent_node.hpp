@@ -11,7 +11,7 @@
 //          continuum/mission                   kLatched
 //          continuum/agent/<j>/state           kLossless, in-neighbours j (local mode)
 //                                              and every other leader
-//          continuum/agent/<j>/alive           in-neighbours' tokens
+//          continuum/agent/<j>/alive           in-neighbours' and other leaders' tokens
 //          continuum/sim/alive                 the simulator's token
 #pragma once
 
@@ -30,6 +30,7 @@
 #include "continuum/agent/flight_stack.hpp"
 #include "continuum/agent/guard.hpp"
 #include "continuum/agent/link_channel.hpp"
+#include "continuum/agent/state_sync.hpp"
 #include "continuum/config.hpp"
 #include "continuum/dds/alive.hpp"
 #include "continuum/dds/dds.hpp"
@@ -60,10 +61,12 @@ class AgentNode {
 
   const FlightStack& stack() const { return stack_; }
   std::uint64_t neighbor_waits_timed_out() const { return neighbor_timeouts_; }
-  /// True once every in-neighbour state reader has matched its writer (at once
-  /// for an agent that subscribes to none: a leader, or a follower in global mode).
+  /// True once every state reader whose samples a lockstep step waits for
+  /// (the in-neighbours' and the other leaders') has matched its writer.
   bool in_neighbours_matched() const {
     for (const auto& r : neighbors_)
+      if (r->matched() < 1) return false;
+    for (const auto& r : leaders_)
       if (r->matched() < 1) return false;
     return true;
   }
@@ -90,16 +93,26 @@ class AgentNode {
  private:
   void handle(const msg::SensorFrame& f);  ///< dedupe, then step; serialised
   void step(const msg::SensorFrame& f);
-  void feed_neighbors(std::uint64_t up_to_tick, double now_s, std::unique_lock<std::mutex>& lock);
   void publish_state(std::uint64_t tick);
-  void on_neighbor_sample(int j, const msg::AgentState& s);              ///< DDS thread
+  void on_neighbor_sample(int j, const msg::AgentState& s);  ///< DDS thread
+  /// Under mutex_: teammate j's state of `tick` arrived (in-neighbour or leader).
+  void heard(int j, std::uint64_t tick, const StateSample& sample);
+  /// The last state tick before frame f's tick: the states f's step may use.
+  std::uint64_t state_tick_before(const msg::SensorFrame& f) const;
+  /// Under mutex_: in lockstep, waits (at most the neighbour wait, wall) for
+  /// states_in(up_to_tick); then hands the states heard up to that tick (all
+  /// of them in real time) to the loss rule and the guard.
+  void sync_states(std::uint64_t up_to_tick, std::unique_lock<std::mutex>& lock);
+  /// Under mutex_: in-neighbours' states up to up_to_tick (lockstep) to the
+  /// stack, through each one's impaired link.
+  void feed_neighbors(std::uint64_t up_to_tick, double now_s);
   void reject_state(int j, SampleReject r, int claimed_id);              ///< under mutex_
   void check_fingerprint(std::uint64_t theirs, const std::string& who);  ///< under mutex_
   void take_sensors(const msg::SensorFrame& f);  ///< validated mocap, attitude, IMU
   /// Feeds the onboard guard; on its first trip the plan aborts (hold, then land).
   void check_guard(double t_s);
-  void on_state_deadline(int j);                 ///< DDS thread: j's state is late
-  bool flying() const;                           ///< under mutex_: taken off, not done
+  void on_state_deadline(int j);  ///< DDS thread: j's state is late
+  bool flying() const;            ///< under mutex_: taken off, not done
   bool lockstep() const { return opt_.time_mode == TimeMode::kLockstep; }
 
   int id_;
@@ -108,7 +121,11 @@ class AgentNode {
   FlightStack stack_;
   /// The onboard guard (guard.enabled), fed from the states heard.
   std::optional<Guard> guard_;
-  std::map<int, Eigen::VectorXd> heard_;  ///< newest planar position of each agent heard
+  /// Under mutex_: newest position of each teammate heard, as sync_states
+  /// hands them on (the guard's input).
+  std::map<int, Eigen::VectorXd> heard_;
+  /// Under mutex_: the lockstep inputs (in-neighbours, other leaders).
+  StateSync sync_;
   dds::Participant& participant_;
 
   std::unique_ptr<dds::AliveToken> alive_;
@@ -126,7 +143,6 @@ class AgentNode {
   std::deque<msg::SensorFrame> frames_;
   /// Per in-neighbour: received states not yet given to the stack, as (tick, state).
   std::map<int, std::deque<std::pair<std::uint64_t, NeighborState>>> pending_;
-  std::map<int, std::uint64_t> latest_tick_;  ///< newest tick received per in-neighbour
   std::optional<msg::MissionCommand> mission_cmd_;
   bool started_mission_ = false;
   bool took_off_ = false;
@@ -153,10 +169,7 @@ class AgentNode {
   std::vector<std::unique_ptr<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>> leaders_;
   std::map<int, double> leader_stamp_;  ///< under mutex_
   std::optional<int> lost_leader_;
-  std::set<int> dead_neighbors_;  ///< under mutex_: in-neighbours taken for dead
   HealthLimits limits_;
-  /// Under mutex_: in-neighbours' tokens reported lost (dead once confirmed).
-  std::map<int, TokenHealth> tokens_;
   std::vector<std::unique_ptr<dds::AliveWatch>> watches_;  ///< in-neighbours' liveliness
   std::unique_ptr<dds::AliveWatch> sim_alive_;
   /// Under mutex_: teammates whose state DEADLINE passed with --realtime and
