@@ -222,9 +222,10 @@ TEST(SecureTeam, MonitorRejoiningARealTimeFlightIsServedEachTime) {
   TeamPki team;
   auto args = launch_args("config/five_agent.yaml");
   // This test is about authentication: a loaded machine must not land the
-  // team early (a late state, a lost leader), and the plan lasts 48 s.
+  // team early (a late state, a lost leader, a token late by half a second),
+  // and the plan lasts 48 s.
   const std::vector<std::string> sets{"faults.deadline_periods=60", "control.neighbor_timeout=2",
-                                      "plan.segment_duration=8"};
+                                      "faults.liveliness_lease=2", "plan.segment_duration=8"};
   args.insert(args.end(), {"--realtime", "--secure", "--pki", team.made.dir});
   for (const auto& s : sets) args.insert(args.end(), {"--set", s});
   LiveRun flight(args);
@@ -242,9 +243,11 @@ TEST(SecureTeam, MonitorRejoiningARealTimeFlightIsServedEachTime) {
                                  "--json",
                                  "--no-truth",
                                  "--timeout",
-                                 "5"};
+                                 "12"};
     for (const auto& s : sets) mon.insert(mon.end(), {"--set", s});
-    const auto r = run(mon, 30);
+    // 12 s per join: on a loaded machine a lost handshake message costs
+    // seconds (resent after 0.5 s, then 1, 2, 4 s; docs/security.md).
+    const auto r = run(mon, 40);
     ASSERT_FALSE(r.out.empty()) << "rejoin " << k << ": " << r.err;
     const json j = json::parse(r.out);
     EXPECT_GT(j["samples_seen"].get<long>(), 0) << "rejoin " << k;
