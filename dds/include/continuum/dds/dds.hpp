@@ -48,8 +48,9 @@ enum class Qos {
 
 /// CONTINUUM_DDS_TRACE set (to anything): every participant of this process
 /// says on stderr, stamped with the wall clock, which participants it
-/// discovers and authenticates and when each endpoint's match count changes,
-/// and Fast DDS's own warnings go to stderr too. For diagnosing discovery.
+/// discovers and authenticates and when each endpoint's match count changes;
+/// set to `fastdds`, Fast DDS's own warnings go to stderr too. For diagnosing
+/// discovery (docs/security.md).
 bool trace_enabled();
 /// One trace line (when tracing): "continuum-dds <process> <t> s: <what>".
 void trace(const std::string& what);
