@@ -7,6 +7,7 @@ add_library(continuum_monitorlib
   src/assembler.cpp
   src/csv_log.cpp
   src/report.cpp
+  src/live_view.cpp
   src/session.cpp)
 target_include_directories(continuum_monitorlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(continuum_monitorlib PUBLIC continuum_core nlohmann_json::nlohmann_json)

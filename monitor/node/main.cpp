@@ -1,5 +1,6 @@
 // continuum-monitor: judges a flight against the paper's four constraints
 // while it runs, and says whether they held (docs/monitor.md).
+#include <sys/ioctl.h>
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -32,6 +33,23 @@ bool colour_ok(int fd) {
   const char* term = std::getenv("TERM");
   return ::isatty(fd) && std::getenv("NO_COLOR") == nullptr &&
          !(term && std::string(term) == "dumb");
+}
+
+// The live view's room, read again at every refresh: the terminal may have
+// been resized since the last.
+cm::LiveLayout layout_of(int fd, bool tty, std::optional<std::size_t> live_rows) {
+  winsize ws{};
+  const bool known = tty && ::ioctl(fd, TIOCGWINSZ, &ws) == 0;
+  return cm::live_layout(tty, known ? ws.ws_col : 0, known ? ws.ws_row : 0, std::getenv("COLUMNS"),
+                         std::getenv("LINES"), live_rows);
+}
+
+// In place on a terminal; appended, with a blank line after, into a pipe or file.
+std::string frame(const std::vector<std::string>& lines, bool tty, std::size_t drawn_lines) {
+  if (tty) return cm::redraw(lines, drawn_lines);
+  std::string out;
+  for (const std::string& l : lines) out += l + "\n";
+  return out + "\n";
 }
 
 // Exit 2 for a path we could never write, before the flight rather than after.
@@ -75,6 +93,12 @@ int main(int argc, char** argv) {
                                 "is not given; on stderr with --json)");
   auto* no_live_opt = app.add_flag("--no-live", no_live, "no live status table");
   live_opt->excludes(no_live_opt);
+  std::optional<std::size_t> live_rows;
+  app.add_option("--live-rows", live_rows,
+                 "at most this many lines of live view (default: the terminal's height less one, "
+                 "from the terminal, else $LINES, else 24; never more than that on a terminal); "
+                 "a team whose table does not fit is shown as a summary and its worst agents")
+      ->check(CLI::Range(1, 100000));
   app.add_option("--timeout", timeout_s,
                  "give up after this many wall-clock seconds (exit 3 with the summary so far); "
                  "0: never")
@@ -184,20 +208,17 @@ int main(int argc, char** argv) {
       }
       if (show_live && now - last_draw >= live_period) {
         last_draw = now;
-        std::string table = session->live_table(colour);
-        if (tty && drawn_lines > 0)
-          table = "\x1b[" + std::to_string(drawn_lines) + "A\x1b[J" + table;
-        if (!tty) table += "\n";
-        std::fputs(table.c_str(), live_out);
+        const auto lines = session->live_view(colour, layout_of(live_fd, tty, live_rows));
+        std::fputs(frame(lines, tty, drawn_lines).c_str(), live_out);
         std::fflush(live_out);
-        drawn_lines = session->live_table_lines();
+        drawn_lines = lines.size();
       }
     }
     samples_lost = node.samples_lost();
     if (show_live) {
-      std::string table = session->live_table(colour);
-      if (tty && drawn_lines > 0) table = "\x1b[" + std::to_string(drawn_lines) + "A\x1b[J" + table;
-      std::fputs((table + "\n").c_str(), live_out);
+      const auto lines = session->live_view(colour, layout_of(live_fd, tty, live_rows));
+      // A terminal keeps a blank line below the last frame, as a pipe does.
+      std::fputs((frame(lines, tty, drawn_lines) + (tty ? "\n" : "")).c_str(), live_out);
       std::fflush(live_out);
     }
   } catch (const continuum::dds::DdsError& e) {

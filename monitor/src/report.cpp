@@ -1,6 +1,7 @@
 #include "continuum/monitor/report.hpp"
 
 #include "continuum/monitor/csv_log.hpp"
+#include "text.hpp"
 
 #include <cmath>
 #include <cstdio>
@@ -8,6 +9,9 @@
 
 namespace continuum::monitor {
 namespace {
+
+using text::fmt;
+using text::pad;
 
 nlohmann::json num(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
@@ -45,25 +49,6 @@ nlohmann::json stats_json(const RunningStats& s) {
           {"max", num(s.max())},
           {"samples", s.count()}};
 }
-
-std::string fmt(double v, const char* f = "%+.3f") {
-  if (std::isnan(v)) return "-";
-  char buf[64];
-  std::snprintf(buf, sizeof buf, f, v);
-  return buf;
-}
-
-std::string pad(std::string s, std::size_t w) {
-  if (s.size() < w) s.append(w - s.size(), ' ');
-  return s;
-}
-
-const char* kRed = "\x1b[31m";
-const char* kGreen = "\x1b[32m";
-const char* kYellow = "\x1b[33m";
-const char* kDim = "\x1b[2m";
-const char* kBold = "\x1b[1m";
-const char* kReset = "\x1b[0m";
 
 }  // namespace
 
@@ -280,72 +265,6 @@ std::string report_text(const Evaluator& ev, const Judge& j, const RunInfo& run,
   if (run.dropped_samples) os << "incomplete ticks dropped: " << run.dropped_samples << "\n";
   os << "\nresult: " << to_string(v.status) << " (exit " << v.exit_code << "): " << v.reason
      << "\n";
-  return os.str();
-}
-
-std::size_t live_table_lines(const Evaluator& ev) { return ev.ids().size() + 3; }
-
-std::string live_table(const Evaluator& ev, const Evaluation* latest,
-                       const std::map<int, LiveAgent>& agents, const Judge& j, PositionSource src,
-                       bool colour) {
-  auto paint = [&](const std::string& s, const char* c) {
-    return colour ? std::string(c) + s + kReset : s;
-  };
-  std::ostringstream os;
-  // Header: where the flight is.
-  std::string head = "t " + (latest ? fmt(latest->time_s, "%.2f") : std::string("-")) + " s  tau ";
-  head += latest ? fmt(latest->plan_time_s, "%.2f") : std::string("-");
-  head += " s  ";
-  if (latest && latest->phase >= 0)
-    head += ev.phases()[static_cast<std::size_t>(latest->phase)].name();
-  else
-    head += "outside plan";
-  head += latest && latest->judged ? "  [judged]" : "  [not judged]";
-  head += "  samples " + std::to_string(j.samples()) + "  positions " + to_string(src);
-  os << paint(head, kBold) << "\n";
-  os << pad("agent", 7) << pad("mode", 10);
-  for (Constraint c : kConstraints) os << pad(to_string(c), 19);
-  os << "tick\n";
-  for (int id : ev.ids()) {
-    const auto it = agents.find(id);
-    const LiveAgent a = it != agents.end() ? it->second : LiveAgent{};
-    os << pad(std::to_string(id) + (ev.is_leader(id) ? " L" : " F"), 7)
-       << pad(a.seen ? continuum::to_string(a.mode) : "-", 10);
-    const AgentResult* r = nullptr;
-    if (latest)
-      for (const auto& x : latest->agents)
-        if (x.id == id) r = &x;
-    for (Constraint c : kConstraints) {
-      const double m = r ? r->margin(c) : kNan;
-      if (!ev.applicable(c)) {
-        os << paint(pad("n/a", 19), kDim);
-      } else if (std::isnan(m)) {
-        os << paint(pad("-", 19), kDim);
-      } else if (!latest->judged) {
-        // Outside the mission phase (take-off, landing) nothing is judged.
-        os << paint(pad(fmt(m), 19), kDim);
-      } else {
-        const bool ok = m >= 0.0;
-        const std::string cell = pad(fmt(m), 8) + (ok ? "OK" : "VIOLATED");
-        os << paint(pad(cell, 19), ok ? kGreen : kRed);
-      }
-    }
-    os << (a.seen ? std::to_string(a.last_tick) : "-") << (a.mission_complete ? " done" : "")
-       << (a.fallback ? paint(" fallback", kYellow) : "")
-       << (a.silent ? paint(" silent", kRed) : "") << "\n";
-  }
-  std::string total = "so far:";
-  for (Constraint c : kConstraints) {
-    if (!ev.applicable(c)) continue;
-    const ConstraintRecord& r = j.total(c);
-    total += std::string(" ") + to_string(c) + " ";
-    if (!r.evaluated())
-      total += "-";
-    else
-      total += paint(r.held() ? "held" : "VIOLATED", r.held() ? kGreen : kRed) + " (" +
-               fmt(r.worst_margin_m) + ")";
-  }
-  os << total << "\n";
   return os.str();
 }
 

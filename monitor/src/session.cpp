@@ -239,9 +239,9 @@ std::string Session::summary_text(const Verdict& v) const {
   return text;
 }
 
-std::string Session::live_table(bool colour) const {
-  return monitor::live_table(ev_, latest_ ? &*latest_ : nullptr, live_, judge_, assembler_.source(),
-                             colour);
+std::vector<std::string> Session::live_view(bool colour, const LiveLayout& layout) const {
+  return monitor::live_view(ev_, latest_ ? &*latest_ : nullptr, live_, judge_, assembler_.source(),
+                            colour, layout);
 }
 
 }  // namespace continuum::monitor

@@ -19,3 +19,5 @@ continuum_test(test_monitor_plot_errors SOURCES test_plot_errors.cpp
 add_dependencies(test_monitor_plot_errors continuum-plot)
 continuum_test(test_monitor_cli SOURCES test_cli.cpp LABELS unit)
 add_dependencies(test_monitor_cli continuum-monitor)
+continuum_test(test_monitor_live_view SOURCES test_live_view.cpp
+  LIBS continuum_monitorlib LABELS unit)

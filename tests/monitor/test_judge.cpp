@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "continuum/monitor/judge.hpp"
+#include "continuum/monitor/live_view.hpp"
 #include "continuum/monitor/report.hpp"
 #include "fixture.hpp"
 
@@ -280,13 +281,25 @@ TEST(LiveTable, FixedLineCountColourOnlyWhenAskedAndViolationsNamed) {
   j.add(e);
   std::map<int, cm::LiveAgent> agents;
   for (int id : ev.ids()) agents[id] = {continuum::FlightMode::kMission, 400, false, true};
-  const std::string plain = cm::live_table(ev, &e, agents, j, cm::PositionSource::kTruth, false);
-  const std::string colour = cm::live_table(ev, &e, agents, j, cm::PositionSource::kTruth, true);
+  // Room for the table as it always was: a header, the column header, an
+  // agent per line, the totals.
+  const cm::LiveLayout room{200, 50};
+  const std::size_t height = ev.ids().size() + 3;
+  const auto table = [&](const cm::Evaluation* latest, const std::map<int, cm::LiveAgent>& a,
+                         const cm::Judge& judge, bool colour) {
+    std::string s;
+    for (const auto& l :
+         cm::live_view(ev, latest, a, judge, cm::PositionSource::kTruth, colour, room))
+      s += l + "\n";
+    return s;
+  };
+  const std::string plain = table(&e, agents, j, false);
+  const std::string colour = table(&e, agents, j, true);
   const auto lines = [](const std::string& s) {
     return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
   };
-  EXPECT_EQ(lines(plain), cm::live_table_lines(ev));
-  EXPECT_EQ(lines(colour), cm::live_table_lines(ev));
+  EXPECT_EQ(lines(plain), height);
+  EXPECT_EQ(lines(colour), height);
   EXPECT_EQ(plain.find('\x1b'), std::string::npos);
   EXPECT_NE(colour.find("\x1b[31m"), std::string::npos);
   EXPECT_NE(plain.find("-0.050  VIOLATED"), std::string::npos);
@@ -294,7 +307,7 @@ TEST(LiveTable, FixedLineCountColourOnlyWhenAskedAndViolationsNamed) {
   EXPECT_NE(plain.find("segment 1 (0->1)"), std::string::npos);
   // Outside the mission phase the margins show, but nothing is judged.
   auto idle = eval(ev, -1.0, false, -0.3);
-  const std::string off = cm::live_table(ev, &idle, agents, j, cm::PositionSource::kTruth, false);
+  const std::string off = table(&idle, agents, j, false);
   EXPECT_EQ(off.find("VIOLATED  "), std::string::npos);
   EXPECT_NE(off.find("-0.300"), std::string::npos);
   EXPECT_NE(off.find("[not judged]"), std::string::npos);
@@ -304,8 +317,8 @@ TEST(LiveTable, FixedLineCountColourOnlyWhenAskedAndViolationsNamed) {
   EXPECT_EQ(plain.find("silent"), std::string::npos);
   agents[4].fallback = true;
   agents[1].silent = true;
-  const std::string flagged = cm::live_table(ev, &e, agents, j, cm::PositionSource::kTruth, false);
-  EXPECT_EQ(lines(flagged), cm::live_table_lines(ev));
+  const std::string flagged = table(&e, agents, j, false);
+  EXPECT_EQ(lines(flagged), height);
   const auto line_of = [&](const std::string& who) {
     const auto at = flagged.find("\n" + who);
     return flagged.substr(at + 1, flagged.find('\n', at + 1) - at - 1);
@@ -313,6 +326,5 @@ TEST(LiveTable, FixedLineCountColourOnlyWhenAskedAndViolationsNamed) {
   EXPECT_NE(line_of("4 F").find("400 fallback"), std::string::npos) << flagged;
   EXPECT_NE(line_of("1 L").find("400 silent"), std::string::npos) << flagged;
   // No sample yet: still the same shape.
-  EXPECT_EQ(lines(cm::live_table(ev, nullptr, {}, cm::Judge(ev), cm::PositionSource::kAuto, false)),
-            cm::live_table_lines(ev));
+  EXPECT_EQ(lines(table(nullptr, {}, cm::Judge(ev), false)), height);
 }

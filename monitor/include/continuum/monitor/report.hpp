@@ -1,5 +1,5 @@
-// The monitor's verdict: exit status, JSON summary, human-readable summary and
-// the live status table. DDS-free, so all of it is unit-tested.
+// The monitor's verdict: exit status, JSON summary and human-readable summary
+// (the live view is live_view.hpp). DDS-free, so all of it is unit-tested.
 #pragma once
 
 #include <cstdint>
@@ -57,25 +57,5 @@ nlohmann::json report_json(const Evaluator& ev, const Judge& j, const RunInfo& r
                            const Verdict& v);
 /// The same for people: a table per constraint, per phase, per agent.
 std::string report_text(const Evaluator& ev, const Judge& j, const RunInfo& run, const Verdict& v);
-
-/// Per agent: what the live table shows besides the margins.
-struct LiveAgent {
-  FlightMode mode = FlightMode::kIdle;
-  std::uint64_t last_tick = 0;
-  bool mission_complete = false;
-  bool seen = false;
-  bool fallback = false;  ///< its newest state says it flies its global position
-  bool silent = false;    ///< its state DEADLINE passed since its newest state
-};
-
-/// The live status table: a header line, one line per agent with every
-/// constraint's current margin and OK / VIOLATED (the margin alone, dim, for a
-/// sample outside the mission phase), and one line of totals so
-/// far. ANSI colours when `colour`. Always the same number of lines for a team
-/// (live_table_lines), so a terminal can redraw it in place.
-std::string live_table(const Evaluator& ev, const Evaluation* latest,
-                       const std::map<int, LiveAgent>& agents, const Judge& j, PositionSource src,
-                       bool colour);
-std::size_t live_table_lines(const Evaluator& ev);
 
 }  // namespace continuum::monitor

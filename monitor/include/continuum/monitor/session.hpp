@@ -11,6 +11,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -19,6 +20,7 @@
 #include "continuum/monitor/csv_log.hpp"
 #include "continuum/monitor/evaluator.hpp"
 #include "continuum/monitor/judge.hpp"
+#include "continuum/monitor/live_view.hpp"
 #include "continuum/monitor/report.hpp"
 #include "continuum/sample_check.hpp"
 
@@ -82,8 +84,8 @@ class Session {
   RunInfo run_info() const;
   nlohmann::json summary_json(const Verdict& v) const;
   std::string summary_text(const Verdict& v) const;
-  std::string live_table(bool colour) const;
-  std::size_t live_table_lines() const { return monitor::live_table_lines(ev_); }
+  /// The live view's lines for this layout (live_view.hpp).
+  std::vector<std::string> live_view(bool colour, const LiveLayout& layout) const;
 
   const Evaluator& evaluator() const { return ev_; }
   const Judge& judge() const { return judge_; }
