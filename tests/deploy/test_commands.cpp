@@ -75,3 +75,21 @@ TEST(DeployCommands, ProbeFindsAFreeLoopbackPort) {
   EXPECT_FALSE(cl::probe_discovery_endpoint("/no/such/netns", addr, port, &err));
   EXPECT_NE(err.find("/no/such/netns"), std::string::npos) << err;
 }
+
+TEST(DeployCommands, MonitorLiveRowsGoToALiveMonitorOnly) {
+  cl::Options opt;
+  opt.config = "team.yaml";
+  opt.monitor_live_rows = 12;
+  const auto live = cl::team_commands(opt, five(), "/bin", 9, "/p.xml", kFiles, true, {});
+  const auto& mon = live.back().argv;
+  ASSERT_EQ(live.back().name, "monitor");
+  const auto at = std::find(mon.begin(), mon.end(), "--live-rows");
+  ASSERT_NE(at, mon.end());
+  ASSERT_NE(at + 1, mon.end());
+  EXPECT_EQ(*(at + 1), "12");
+  EXPECT_NE(std::find(mon.begin(), mon.end(), "--live"), mon.end());
+  // Without the terminal the monitor draws no live view to size.
+  const auto quiet = cl::team_commands(opt, five(), "/bin", 9, "/p.xml", kFiles, false, {});
+  EXPECT_EQ(std::find(quiet.back().argv.begin(), quiet.back().argv.end(), "--live-rows"),
+            quiet.back().argv.end());
+}

@@ -65,6 +65,10 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
   app.add_option("--plot", o.plot_dir, "after the flight, draw the figures into this directory");
   app.add_flag("--no-monitor-live", o.no_monitor_live,
                "no live status table, even on a terminal (the monitor's output is prefixed)");
+  app.add_option("--monitor-live-rows", o.monitor_live_rows,
+                 "the live view's height in lines (passed to continuum-monitor as --live-rows; "
+                 "default: the terminal's height less one)")
+      ->check(CLI::Range(1, 100000));
   app.add_option("--grace", o.grace_s,
                  "s a process may take to stop after SIGTERM/SIGINT before SIGKILL (default 5)")
       ->check(CLI::NonNegativeNumber);
@@ -318,6 +322,8 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
     mon.argv.insert(mon.argv.end(), {"--ready-file", files.monitor_ready});
   if (!files.log.empty()) mon.argv.insert(mon.argv.end(), {"--log", files.log});
   mon.argv.push_back(monitor_live ? "--live" : "--no-live");
+  if (monitor_live && opt.monitor_live_rows)
+    mon.argv.insert(mon.argv.end(), {"--live-rows", std::to_string(*opt.monitor_live_rows)});
   if (monitor_live) mon.output = OutputMode::kInherit;
   out.push_back(std::move(mon));
 

@@ -36,6 +36,8 @@ struct Options {
   std::string log;                   ///< monitor CSV; empty: none (a temp one with --plot)
   std::string plot_dir;
   bool no_monitor_live = false;
+  /// --monitor-live-rows K: the live monitor's --live-rows (unset: its default).
+  std::optional<int> monitor_live_rows;
   /// How long a process may take to stop after SIGTERM / SIGINT before SIGKILL.
   double grace_s = 5.0;
   /// --netns PREFIX: every child runs in network namespace PREFIX-<role> (ip netns
