@@ -206,7 +206,7 @@ int main(int argc, char** argv) {
         if (!ended_at) ended_at = now;
         if (session->pending() == 0 || now - *ended_at > std::chrono::seconds(1)) break;
       }
-      if (show_live && now - last_draw >= live_period) {
+      if (show_live && session->states_seen() && now - last_draw >= live_period) {
         last_draw = now;
         const auto lines = session->live_view(colour, layout_of(live_fd, tty, live_rows));
         std::fputs(frame(lines, tty, drawn_lines).c_str(), live_out);

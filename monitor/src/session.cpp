@@ -239,6 +239,10 @@ std::string Session::summary_text(const Verdict& v) const {
   return text;
 }
 
+bool Session::states_seen() const {
+  return std::any_of(live_.begin(), live_.end(), [](const auto& a) { return a.second.seen; });
+}
+
 std::vector<std::string> Session::live_view(bool colour, const LiveLayout& layout) const {
   return monitor::live_view(ev_, latest_ ? &*latest_ : nullptr, live_, judge_, assembler_.source(),
                             colour, layout);

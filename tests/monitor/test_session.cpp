@@ -353,3 +353,13 @@ TEST(CsvLog, SidecarPathAndUnwritableLog) {
   opt.log_path = "/nonexistent_dir_for_continuum/flight.csv";
   EXPECT_THROW(cm::Session(cm::testing::team_config(), opt), std::runtime_error);
 }
+
+TEST(Session, StatesSeenOnceAnAgentsStateIsAccepted) {
+  cm::Session s(cm::testing::team_config(), {});
+  EXPECT_FALSE(s.states_seen());
+  s.on_truth({});
+  EXPECT_FALSE(s.states_seen());
+  s.on_state(
+      cm::testing::state(2, 1, 0.01, Vec3(4.0, 0.0, 1.5), Vec3(4.0, 0.0, 1.5), FlightMode::kIdle));
+  EXPECT_TRUE(s.states_seen());
+}

@@ -84,6 +84,10 @@ class Session {
   RunInfo run_info() const;
   nlohmann::json summary_json(const Verdict& v) const;
   std::string summary_text(const Verdict& v) const;
+  /// Some agent's state was accepted. The live view begins then: before it
+  /// there is nothing to show, and continuum-launch, which shares the
+  /// terminal, is still printing while it starts the team.
+  bool states_seen() const;
   /// The live view's lines for this layout (live_view.hpp).
   std::vector<std::string> live_view(bool colour, const LiveLayout& layout) const;
 
