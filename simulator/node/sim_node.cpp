@@ -65,7 +65,9 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
       participant_, dds::topics::ground_truth(), dds::Qos::kLossless,
       dds::Watch{state_deadline, {}});
   mission_ = std::make_unique<dds::Reader<msg::MissionCommand, msg::MissionCommandPubSubType>>(
-      participant_, dds::topics::mission(), dds::Qos::kLatched, [this](const msg::MissionCommand&) {
+      participant_, dds::topics::mission(), dds::Qos::kLatched,
+      [this](const msg::MissionCommand& m) {
+        mission_start_s_.store(m.mission_start_time_s());
         have_mission_.store(true);
         cv_.notify_all();
       });
@@ -277,6 +279,12 @@ bool SimNode::run(const std::atomic<bool>& stop) {
     }
     world_.step();
     stats_.ticks++;
+    // One progress line a user (and a test) can wait for: the plan begins now.
+    if (!mission_announced_ && have_mission_.load() && world_.time_s() >= mission_start_s_.load()) {
+      mission_announced_ = true;
+      std::fprintf(stderr, "continuum-sim: mission started at t = %.3f s (simulated)\n",
+                   world_.time_s());
+    }
   }
   flight_over_.store(true);
   stats_.wall_time_s = std::chrono::duration<double>(Clock::now() - wall0).count();

@@ -114,9 +114,11 @@ class SimNode {
   std::size_t answers_ = 0;  ///< commands in for the current tick
   std::uint64_t current_tick_ = 0;
   std::atomic<bool> have_mission_{false};
-  std::atomic<bool> started_{false};       ///< ticking: a lost command writer is a dead agent
-  std::atomic<double> world_time_s_{0.0};  ///< for messages from DDS threads
-  std::atomic<bool> flight_over_{false};   ///< every vehicle done: streams pause
+  std::atomic<double> mission_start_s_{0.0};  ///< simulated s, from the MissionCommand
+  bool mission_announced_ = false;            ///< run() thread
+  std::atomic<bool> started_{false};          ///< ticking: a lost command writer is a dead agent
+  std::atomic<double> world_time_s_{0.0};     ///< for messages from DDS threads
+  std::atomic<bool> flight_over_{false};      ///< every vehicle done: streams pause
   AgentsHealth health_;  ///< under mutex_: answers and tokens of the agents (wall clock)
   SimStats stats_;
   msg::SensorFrame frame_;  // reused: GroundTruth/SensorFrame are large-ish

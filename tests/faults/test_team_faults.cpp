@@ -43,9 +43,11 @@ std::vector<std::string> launch(const std::vector<std::string>& extra) {
 // Waits until the team is airborne: the MissionCommand is out (launcher's
 // line) and then some wall time, which in lockstep is well past take-off
 // (0.5 s) and well before landing (~33 s simulated) at any measured speed.
+// In simulated time, whatever the load: the simulator says when the plan
+// begins; a second of wall time later the team is flying it.
 void wait_airborne(ft::LiveRun& l) {
-  ASSERT_TRUE(l.wait_line("mission start at", 60.0)) << l.err();
-  std::this_thread::sleep_for(4s);
+  ASSERT_TRUE(l.wait_line("continuum-sim: mission started at", 120.0)) << l.err();
+  std::this_thread::sleep_for(1s);
 }
 
 // Local mode, follower 5 killed: it is follower 4's in-neighbour, so one run
