@@ -19,3 +19,11 @@ continuum_test(test_monitor_plot_errors SOURCES test_plot_errors.cpp
 add_dependencies(test_monitor_plot_errors continuum-plot)
 continuum_test(test_monitor_cli SOURCES test_cli.cpp LABELS unit)
 add_dependencies(test_monitor_cli continuum-monitor)
+# continuum-plot's 3-D views, large-team legend (the worst agents) and refusals,
+# on logs the test fabricates: a Python unittest (stdlib only; the script it
+# runs brings matplotlib).
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME Plot.ViewsLegendAndRefusals
+  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_views.py -v)
+set_tests_properties(Plot.ViewsLegendAndRefusals PROPERTIES LABELS unit TIMEOUT 120
+  ENVIRONMENT CONTINUUM_PLOT=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/continuum-plot)
