@@ -3,8 +3,10 @@ worst agents, and its refusals (exit 2). ctest runs it as `monitor.plot_views` w
 script in CONTINUUM_PLOT; the logs carry the columns continuum-monitor --log writes
 (docs/monitor.md), the figures are checked to exist, the selection through --json."""
 
+import contextlib
 import importlib.machinery
 import importlib.util
+import io
 import json
 import math
 import os
@@ -254,7 +256,12 @@ class SelectionTest(unittest.TestCase):
 
 
 class RefusalTest(unittest.TestCase):
-    """Bad input: exit 2 and one line naming the problem, never a traceback."""
+    """Bad input: exit 2 and a message naming the problem, never a traceback. In-process
+    (main(argv) is what the script exits with), one process for the lot."""
+
+    @classmethod
+    def setUpClass(cls):
+        cls.plot = load_plot()
 
     def setUp(self):
         self.dir = tempfile.mkdtemp(prefix="continuum_plot_refuse_")
@@ -268,10 +275,13 @@ class RefusalTest(unittest.TestCase):
         shutil.rmtree(self.dir)
 
     def refuse(self, args, needle):
-        r = subprocess.run([PLOT, *args], capture_output=True, text=True, timeout=60)
-        self.assertEqual(r.returncode, 2, f"{args}: {r.stderr}")
-        self.assertIn(needle, r.stderr)
-        self.assertNotIn("Traceback", r.stderr)
+        err = io.StringIO()
+        with contextlib.redirect_stderr(err):
+            status = self.plot.main(args)
+        self.assertEqual(status, 2, f"{args}: {err.getvalue()}")
+        # The last line names the problem (argparse prints its usage first).
+        self.assertIn(needle, err.getvalue().strip().splitlines()[-1])
+        self.assertNotIn("Traceback", err.getvalue())
         self.assertFalse(os.path.exists(os.path.join(self.out, "constraints.png")))
 
     def spoiled_meta(self, **change):
@@ -294,6 +304,11 @@ class RefusalTest(unittest.TestCase):
         for opt, value in (("--worst", "-1"), ("--legend-max", "0"), ("--dpi", "0")):
             self.refuse([self.log, "-o", self.out, opt, value], opt)
         self.refuse([self.log, "-o", self.out, "--view", "4d"], "--view")
+        # The real program, once: its exit status and message.
+        r = subprocess.run([PLOT, os.path.join(self.dir, "none.csv"), "-o", self.out],
+                           capture_output=True, text=True, timeout=60)
+        self.assertEqual(r.returncode, 2)
+        self.assertIn("none.csv: cannot read", r.stderr)
 
     def test_help_documents_every_option(self):
         r = subprocess.run([PLOT, "--help"], capture_output=True, text=True, timeout=60)
