@@ -301,6 +301,18 @@ class RefusalTest(unittest.TestCase):
                                ({"waypoints": [{"leading": [[0, "x"]]}]}, "waypoints[0]"),
                                ({"applicable": []}, "applicable")):
             self.refuse([self.log, "-o", self.out, "--meta", self.spoiled_meta(**change)], needle)
+        far = [[0.0, 0.0, 2e6]] * 4
+        self.refuse([self.log, "-o", self.out, "--meta",
+                     self.spoiled_meta(waypoints=[{"leading": far}])], "beyond")
+        with open(self.log) as f:
+            lines = f.read().splitlines()
+        cells = lines[5].split(",")
+        cells[COLUMNS.index("true_z_m")] = "3e7"
+        lines[5] = ",".join(cells)
+        spoiled = os.path.join(self.dir, "far.csv")
+        with open(spoiled, "w") as f:
+            f.write("\n".join(lines) + "\n")
+        self.refuse([spoiled, "-o", self.out, "--meta", self.meta], "far.csv:6: column true_z_m")
         for opt, value in (("--worst", "-1"), ("--legend-max", "0"), ("--dpi", "0")):
             self.refuse([self.log, "-o", self.out, opt, value], opt)
         self.refuse([self.log, "-o", self.out, "--view", "4d"], "--view")
