@@ -22,8 +22,11 @@ add_dependencies(test_monitor_cli continuum-monitor)
 # continuum-plot's 3-D views, large-team legend (the worst agents) and refusals,
 # on logs the test fabricates: a Python unittest (stdlib only; the script it
 # runs brings matplotlib).
-find_package(Python3 REQUIRED COMPONENTS Interpreter)
-add_test(NAME Plot.ViewsLegendAndRefusals
-  COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_views.py -v)
-set_tests_properties(Plot.ViewsLegendAndRefusals PROPERTIES LABELS unit TIMEOUT 120
-  ENVIRONMENT CONTINUUM_PLOT=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/continuum-plot)
+# A build without Python (the container image's) has no plots to test.
+find_package(Python3 COMPONENTS Interpreter)
+if(Python3_Interpreter_FOUND)
+  add_test(NAME Plot.ViewsLegendAndRefusals
+    COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_views.py -v)
+  set_tests_properties(Plot.ViewsLegendAndRefusals PROPERTIES LABELS unit TIMEOUT 120
+    ENVIRONMENT CONTINUUM_PLOT=${CMAKE_RUNTIME_OUTPUT_DIRECTORY}/continuum-plot)
+endif()
