@@ -105,7 +105,8 @@ void print_text(const Report& r, std::ostream& os) {
   os << "team        " << c.agents.size() << (c.agents.size() == 1 ? " agent" : " agents")
      << ", dimension " << c.team.dimension << "; leaders " << ids(c.leader_ids()) << "; followers "
      << ids(c.follower_ids()) << "\n            epsilon " << c.team.epsilon_m << " m, delta "
-     << c.team.delta_m << " m, altitude " << c.team.altitude_m << " m, follower_mode "
+     << c.team.delta_m << " m, " << (c.team.dimension == 3 ? "min_height " : "altitude ")
+     << (c.team.dimension == 3 ? c.team.min_height_m : c.team.altitude_m) << " m, follower_mode "
      << (c.team.follower_mode == continuum::FollowerMode::kGlobal ? "global" : "local") << "\n";
   os << "plan        " << c.plan.waypoints.size() << " waypoints, " << r.duration_s << " s";
   if (c.plan.v_max_m_s) os << ", midpoint-speed variant v_max " << *c.plan.v_max_m_s << " m/s";
