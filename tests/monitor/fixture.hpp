@@ -129,4 +129,29 @@ inline std::size_t fly(Session& s, const Flight& f) {
   return judged;
 }
 
+/// An evaluation at plan time `tau` (time 100 s + tau) in which agent `id`'s
+/// margin of `c` is margin(id, c) and both its deviations are `deviation_m`.
+inline Evaluation evaluation(const Evaluator& ev, double tau,
+                             const std::function<double(int, Constraint)>& margin,
+                             bool judged = true, double deviation_m = 0.1) {
+  Evaluation e;
+  e.time_s = 100.0 + tau;
+  e.plan_time_s = tau;
+  e.phase = ev.phase_index(tau);
+  e.judged = judged;
+  e.min_singular_value = 1.0;
+  for (int id : ev.ids()) {
+    AgentResult a;
+    a.id = id;
+    a.leader = ev.is_leader(id);
+    a.containment_margin_m = margin(id, Constraint::kContainment);
+    a.collision_margin_m = margin(id, Constraint::kCollision);
+    a.local_margin_m = margin(id, Constraint::kLocalDeviation);
+    a.global_margin_m = margin(id, Constraint::kGlobalDeviation);
+    a.local_deviation_m = a.global_deviation_m = deviation_m;
+    e.agents.push_back(a);
+  }
+  return e;
+}
+
 }  // namespace continuum::monitor::testing

@@ -17,27 +17,9 @@ namespace {
 // agent `who`'s margin of constraint `c`, which is `m`.
 cm::Evaluation eval(const cm::Evaluator& ev, double t, bool judged = true, double base = 0.2,
                     int who = -1, Constraint c = Constraint::kCollision, double m = 0.0) {
-  cm::Evaluation e;
-  e.time_s = 100.0 + t;
-  e.plan_time_s = t;
-  e.phase = ev.phase_index(t);
-  e.judged = judged;
-  e.min_singular_value = 1.0;
-  for (int id : ev.ids()) {
-    cm::AgentResult a;
-    a.id = id;
-    a.leader = ev.is_leader(id);
-    a.containment_margin_m = a.collision_margin_m = a.local_margin_m = a.global_margin_m = base;
-    a.local_deviation_m = a.global_deviation_m = 0.4 - base;
-    if (id == who) {
-      if (c == Constraint::kContainment) a.containment_margin_m = m;
-      if (c == Constraint::kCollision) a.collision_margin_m = m;
-      if (c == Constraint::kLocalDeviation) a.local_margin_m = m;
-      if (c == Constraint::kGlobalDeviation) a.global_margin_m = m;
-    }
-    e.agents.push_back(a);
-  }
-  return e;
+  return cm::testing::evaluation(
+      ev, t, [&](int id, Constraint k) { return id == who && k == c ? m : base; }, judged,
+      0.4 - base);
 }
 
 }  // namespace

@@ -12,34 +12,16 @@
 #include "continuum/monitor/judge.hpp"
 #include "continuum/monitor/live_view.hpp"
 #include "continuum/team_generator.hpp"
+#include "fixture.hpp"
 
 namespace cm = continuum::monitor;
 using cm::Constraint;
 
 namespace {
 
-// An evaluation at plan time `tau` in which agent `id`'s margin of `c` is
-// margin(id, c).
-template <class F>
-cm::Evaluation fabricate(const cm::Evaluator& ev, double tau, F margin, bool judged = true) {
-  cm::Evaluation e;
-  e.time_s = 100.0 + tau;
-  e.plan_time_s = tau;
-  e.phase = ev.phase_index(tau);
-  e.judged = judged;
-  e.min_singular_value = 1.0;
-  for (int id : ev.ids()) {
-    cm::AgentResult a;
-    a.id = id;
-    a.leader = ev.is_leader(id);
-    a.collision_margin_m = margin(id, Constraint::kCollision);
-    a.containment_margin_m = margin(id, Constraint::kContainment);
-    a.local_margin_m = margin(id, Constraint::kLocalDeviation);
-    a.global_margin_m = margin(id, Constraint::kGlobalDeviation);
-    a.local_deviation_m = a.global_deviation_m = 0.1;
-    e.agents.push_back(a);
-  }
-  return e;
+cm::Evaluation fabricate(const cm::Evaluator& ev, double tau,
+                         const std::function<double(int, Constraint)>& margin) {
+  return cm::testing::evaluation(ev, tau, margin);
 }
 
 double five_margin(int id, Constraint c) {
