@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "continuum/monitor/judge.hpp"
+#include "continuum/monitor/live_view.hpp"
 #include "continuum/monitor/report.hpp"
 #include "fixture.hpp"
 
@@ -16,27 +17,9 @@ namespace {
 // agent `who`'s margin of constraint `c`, which is `m`.
 cm::Evaluation eval(const cm::Evaluator& ev, double t, bool judged = true, double base = 0.2,
                     int who = -1, Constraint c = Constraint::kCollision, double m = 0.0) {
-  cm::Evaluation e;
-  e.time_s = 100.0 + t;
-  e.plan_time_s = t;
-  e.phase = ev.phase_index(t);
-  e.judged = judged;
-  e.min_singular_value = 1.0;
-  for (int id : ev.ids()) {
-    cm::AgentResult a;
-    a.id = id;
-    a.leader = ev.is_leader(id);
-    a.containment_margin_m = a.collision_margin_m = a.local_margin_m = a.global_margin_m = base;
-    a.local_deviation_m = a.global_deviation_m = 0.4 - base;
-    if (id == who) {
-      if (c == Constraint::kContainment) a.containment_margin_m = m;
-      if (c == Constraint::kCollision) a.collision_margin_m = m;
-      if (c == Constraint::kLocalDeviation) a.local_margin_m = m;
-      if (c == Constraint::kGlobalDeviation) a.global_margin_m = m;
-    }
-    e.agents.push_back(a);
-  }
-  return e;
+  return cm::testing::evaluation(
+      ev, t, [&](int id, Constraint k) { return id == who && k == c ? m : base; }, judged,
+      0.4 - base);
 }
 
 }  // namespace
@@ -280,13 +263,25 @@ TEST(LiveTable, FixedLineCountColourOnlyWhenAskedAndViolationsNamed) {
   j.add(e);
   std::map<int, cm::LiveAgent> agents;
   for (int id : ev.ids()) agents[id] = {continuum::FlightMode::kMission, 400, false, true};
-  const std::string plain = cm::live_table(ev, &e, agents, j, cm::PositionSource::kTruth, false);
-  const std::string colour = cm::live_table(ev, &e, agents, j, cm::PositionSource::kTruth, true);
+  // Room for the table as it always was: a header, the column header, an
+  // agent per line, the totals.
+  const cm::LiveLayout room{200, 50};
+  const std::size_t height = ev.ids().size() + 3;
+  const auto table = [&](const cm::Evaluation* latest, const std::map<int, cm::LiveAgent>& a,
+                         const cm::Judge& judge, bool colour) {
+    std::string s;
+    for (const auto& l :
+         cm::live_view(ev, latest, a, judge, cm::PositionSource::kTruth, colour, room))
+      s += l + "\n";
+    return s;
+  };
+  const std::string plain = table(&e, agents, j, false);
+  const std::string colour = table(&e, agents, j, true);
   const auto lines = [](const std::string& s) {
     return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
   };
-  EXPECT_EQ(lines(plain), cm::live_table_lines(ev));
-  EXPECT_EQ(lines(colour), cm::live_table_lines(ev));
+  EXPECT_EQ(lines(plain), height);
+  EXPECT_EQ(lines(colour), height);
   EXPECT_EQ(plain.find('\x1b'), std::string::npos);
   EXPECT_NE(colour.find("\x1b[31m"), std::string::npos);
   EXPECT_NE(plain.find("-0.050  VIOLATED"), std::string::npos);
@@ -294,7 +289,7 @@ TEST(LiveTable, FixedLineCountColourOnlyWhenAskedAndViolationsNamed) {
   EXPECT_NE(plain.find("segment 1 (0->1)"), std::string::npos);
   // Outside the mission phase the margins show, but nothing is judged.
   auto idle = eval(ev, -1.0, false, -0.3);
-  const std::string off = cm::live_table(ev, &idle, agents, j, cm::PositionSource::kTruth, false);
+  const std::string off = table(&idle, agents, j, false);
   EXPECT_EQ(off.find("VIOLATED  "), std::string::npos);
   EXPECT_NE(off.find("-0.300"), std::string::npos);
   EXPECT_NE(off.find("[not judged]"), std::string::npos);
@@ -304,8 +299,8 @@ TEST(LiveTable, FixedLineCountColourOnlyWhenAskedAndViolationsNamed) {
   EXPECT_EQ(plain.find("silent"), std::string::npos);
   agents[4].fallback = true;
   agents[1].silent = true;
-  const std::string flagged = cm::live_table(ev, &e, agents, j, cm::PositionSource::kTruth, false);
-  EXPECT_EQ(lines(flagged), cm::live_table_lines(ev));
+  const std::string flagged = table(&e, agents, j, false);
+  EXPECT_EQ(lines(flagged), height);
   const auto line_of = [&](const std::string& who) {
     const auto at = flagged.find("\n" + who);
     return flagged.substr(at + 1, flagged.find('\n', at + 1) - at - 1);
@@ -313,6 +308,5 @@ TEST(LiveTable, FixedLineCountColourOnlyWhenAskedAndViolationsNamed) {
   EXPECT_NE(line_of("4 F").find("400 fallback"), std::string::npos) << flagged;
   EXPECT_NE(line_of("1 L").find("400 silent"), std::string::npos) << flagged;
   // No sample yet: still the same shape.
-  EXPECT_EQ(lines(cm::live_table(ev, nullptr, {}, cm::Judge(ev), cm::PositionSource::kAuto, false)),
-            cm::live_table_lines(ev));
+  EXPECT_EQ(lines(table(nullptr, {}, cm::Judge(ev), false)), height);
 }
