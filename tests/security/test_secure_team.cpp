@@ -188,21 +188,14 @@ json fly_with_intruders(const std::string& config, const std::vector<std::string
 
 // The paper's five-agent flight, secured: every constraint held, and the very
 // flight of the unsecured run although vehicle 1's commands were forged throughout.
-// DISABLED_ in make test: a secured team sometimes never finishes matching
-// (one pair of participants never completes its handshake; docs/security.md
-// "Known problems"), so a run fails on it now and then. Run it with
-// --gtest_also_run_disabled_tests.
-TEST(SecureTeam, DISABLED_PaperFlightHoldsAndEqualsUnsecuredWhileIntrudersGetNothing) {
+TEST(SecureTeam, PaperFlightHoldsAndEqualsUnsecuredWhileIntrudersGetNothing) {
   const json j = fly_with_intruders("config/five_agent.yaml", {});
   EXPECT_TRUE(j["monitor"]["held"].get<bool>());
 }
 
 // Local mode: the followers fly on their in-neighbours' states, leader 1's
-// among them, forged all along; they keep flying on the real ones.
-// DISABLED_ in make test: a secured team sometimes never finishes matching
-// (one pair of participants never completes its handshake; docs/security.md
-// "Known problems"), so a run fails on it now and then. Run it with
-// --gtest_also_run_disabled_tests.
+// among them, forged all along; they keep flying on the real ones. DISABLED_ in
+// make test: 0 of 2 runs passed after the lease fix (docs/security.md).
 TEST(SecureTeam, DISABLED_FollowersFlyOnTheirRealInNeighboursWhileIntrudersForgeOne) {
   fly_with_intruders("config/five_agent_local_wind.yaml", {});
 }
@@ -226,17 +219,14 @@ TEST(SecureTeam, AnIdentityWritesOnlyItsOwnTopics) {
 
 // A monitor that joins a secured real-time flight, several times over, is
 // authenticated each time and receives every agent's states.
-// DISABLED_ in make test: a secured team sometimes never finishes matching
-// (one pair of participants never completes its handshake; docs/security.md
-// "Known problems"), so a run fails on it now and then. Run it with
-// --gtest_also_run_disabled_tests.
-TEST(SecureTeam, DISABLED_MonitorRejoiningARealTimeFlightIsServedEachTime) {
+TEST(SecureTeam, MonitorRejoiningARealTimeFlightIsServedEachTime) {
   TeamPki team;
   auto args = launch_args("config/five_agent.yaml");
   // This test is about authentication: a loaded machine must not land the
-  // team early (a late state, a lost leader), and the plan lasts 48 s.
+  // team early (a late state, a lost leader, a token late by half a second),
+  // and the plan lasts 48 s.
   const std::vector<std::string> sets{"faults.deadline_periods=60", "control.neighbor_timeout=2",
-                                      "plan.segment_duration=8"};
+                                      "faults.liveliness_lease=2", "plan.segment_duration=8"};
   args.insert(args.end(), {"--realtime", "--secure", "--pki", team.made.dir});
   for (const auto& s : sets) args.insert(args.end(), {"--set", s});
   LiveRun flight(args);
@@ -254,9 +244,11 @@ TEST(SecureTeam, DISABLED_MonitorRejoiningARealTimeFlightIsServedEachTime) {
                                  "--json",
                                  "--no-truth",
                                  "--timeout",
-                                 "5"};
+                                 "12"};
     for (const auto& s : sets) mon.insert(mon.end(), {"--set", s});
-    const auto r = run(mon, 30);
+    // 12 s per join: on a loaded machine a lost handshake message costs
+    // seconds (resent after 0.5 s, then 1, 2, 4 s; docs/security.md).
+    const auto r = run(mon, 40);
     ASSERT_FALSE(r.out.empty()) << "rejoin " << k << ": " << r.err;
     const json j = json::parse(r.out);
     EXPECT_GT(j["samples_seen"].get<long>(), 0) << "rejoin " << k;
