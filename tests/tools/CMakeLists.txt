@@ -1,6 +1,8 @@
 # continuum-launch: process management (unit, plain shell children) and the
 # launcher itself with fake team processes (unit) or the real team (e2e).
 continuum_test(test_launch_process SOURCES test_process.cpp LIBS continuum_launchlib LABELS unit)
+# The startup progress rule with fabricated states and times.
+continuum_test(test_launch_startup SOURCES test_startup.cpp LIBS continuum_launchlib LABELS unit)
 # The launcher binary with tests/tools/fake_team.sh standing in for the team:
 # no real team, but each test runs the launcher (and a DDS participant) for
 # 0.1-0.7 s, over the unit budget, hence its own label.

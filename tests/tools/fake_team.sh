@@ -10,17 +10,20 @@
 #   FAKE_SEGV           tag of a process that kills itself with SIGSEGV
 #   FAKE_STUBBORN       tag of a process that ignores SIGTERM
 #   FAKE_TEAM           tags the monitor waits to be ready before its countdown
+#   FAKE_UNMATCHED      tag of an agent that never writes its --matched-file
 name=$(basename "$0")
 name=${name#continuum-}
 tag=$name
 out=""
 ready=""
+matched=""
 prev=""
 for a in "$@"; do
   case "$prev" in
     --id) tag="$name-$a" ;;
     --stats-file | --json-file) out="$a" ;;
     --ready-file) ready="$a" ;;
+    --matched-file) matched="$a" ;;
   esac
   prev="$a"
 done
@@ -53,6 +56,8 @@ esac
 if [ "$FAKE_STUBBORN" = "$tag" ]; then trap 'note TERM' TERM; fi
 echo "$tag up"
 touch "$d/$tag.ready"
+# Like the real agent: "matched" at once (it has no real in-neighbours).
+if [ -n "$matched" ] && [ "$FAKE_UNMATCHED" != "$tag" ]; then echo '{}' >"$matched"; fi
 
 if [ "$FAKE_FAIL" = "$tag" ]; then
   # Fail once the monitor has set its traps (bounded: 5 s), so a loaded

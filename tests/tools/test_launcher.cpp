@@ -211,6 +211,13 @@ TEST_F(LauncherTest, RunsTheTeamAndReportsJson) {
   EXPECT_THAT(mon, ::testing::Contains("--json-file"));
   EXPECT_THAT(mon, ::testing::Contains("--no-live"));
   EXPECT_THAT(mon, ::testing::Contains(dir.path() + "/f.csv"));
+  // The startup: wall times from the first spawn, in order.
+  const auto& up = j.at("startup");
+  EXPECT_GE(up.at("all_up_s").get<double>(), 0.0);
+  EXPECT_LE(up.at("all_up_s").get<double>(), up.at("all_matched_s").get<double>());
+  EXPECT_LE(up.at("all_matched_s").get<double>(), up.at("ready_s").get<double>());
+  EXPECT_THAT(l.err, HasSubstr("continuum-launch: 3/3 agents up, 3/3 matched, the monitor ready "
+                               "after "));
   // Sim and agents were stopped with SIGTERM after the monitor ended.
   for (const char* t : {"sim", "agent-1", "agent-2", "agent-3"})
     EXPECT_EQ(slurp(f(std::string(t) + ".signals")), "TERM\n") << t;
@@ -296,6 +303,39 @@ TEST_F(LauncherTest, AProcessThatCannotStartTearsDownTheOthers) {
               ::testing::AnyOf("exited with status 0", "killed by SIGTERM"));
   EXPECT_FALSE(j.at("processes").contains("agent 1"));
   EXPECT_FALSE(j.at("processes").contains("monitor"));
+}
+
+TEST_F(LauncherTest, AnAgentThatNeverMatchesMakesTheLauncherGiveUpNamingIt) {
+  Launch l(args({"--json", "--startup-timeout", "2.5"}),
+           env({"FAKE_UNMATCHED=agent-2", "FAKE_MONITOR_AFTER=never"}));
+  EXPECT_EQ(l.finish().describe(), "exited with status 4");
+  // Progress while waiting, then the agent and what it lacks.
+  EXPECT_THAT(l.err, HasSubstr("continuum-launch: 3/3 agents up, 2/3 matched after "));
+  EXPECT_THAT(l.err, HasSubstr(" s; waiting for 2 (not matched)\n"));
+  EXPECT_THAT(l.err, HasSubstr(" s; missing 2 (not matched)\n"));
+  EXPECT_THAT(l.err, HasSubstr("continuum-launch: the team did not match within 2.500 s "
+                               "(--startup-timeout); tearing the team down"));
+  EXPECT_THAT(l.err, Not(HasSubstr("take-off at")));  // no MissionCommand
+  const auto j = json_of(l);
+  EXPECT_EQ(j.at("outcome"), "startup_timeout");
+  EXPECT_EQ(j.at("exit_status"), 4);
+  EXPECT_GE(j.at("startup").at("all_up_s").get<double>(), 0.0);
+  EXPECT_TRUE(j.at("startup").at("all_matched_s").is_null());
+  EXPECT_TRUE(j.at("startup").at("ready_s").is_null());
+  for (const char* p : {"sim", "agent 1", "agent 2", "agent 3"})
+    EXPECT_EQ(j.at("processes").at(p), "exited with status 0") << p;
+  // Agent 2 was given where to say it matched, like every agent.
+  EXPECT_THAT(lines(f("agent-2.args")), ::testing::Contains("--matched-file"));
+}
+
+TEST_F(LauncherTest, AnAgentThatDiesBeforeItMatchedIsNamedWithItsEnd) {
+  Launch l(args({"--json"}),
+           env({"FAKE_UNMATCHED=agent-3", "FAKE_SEGV=agent-3", "FAKE_MONITOR_AFTER=never"}));
+  EXPECT_EQ(l.finish().describe(), "exited with status 4");
+  EXPECT_THAT(l.err, HasSubstr(" s; missing "));
+  EXPECT_THAT(l.err, HasSubstr("3 (killed by SIGSEGV)\n"));
+  EXPECT_THAT(l.err, HasSubstr("agent 3 killed by SIGSEGV before the flight started"));
+  EXPECT_EQ(json_of(l).at("outcome"), "child_failed");
 }
 
 TEST_F(LauncherTest, NamesTheSignalThatKilledTheSim) {
@@ -508,14 +548,14 @@ TEST(ExitStatus, ADeadAgentIsAFailureUnlessTheInputWasBad) {
 
 TEST(ExitStatus, EveryOtherOutcomeIsAFailure) {
   for (cl::Outcome o : {cl::Outcome::kChildFailed, cl::Outcome::kTimeout, cl::Outcome::kSpawnFailed,
-                        cl::Outcome::kInterrupted})
+                        cl::Outcome::kInterrupted, cl::Outcome::kStartupTimeout})
     EXPECT_EQ(cl::exit_status(ended(o)), cl::kExitFailure) << cl::to_string(o);
 }
 
 TEST(ExitStatus, InterruptedWinsOverEverything) {
-  for (cl::Outcome o :
-       {cl::Outcome::kFlightEnded, cl::Outcome::kAgentFailed, cl::Outcome::kChildFailed,
-        cl::Outcome::kTimeout, cl::Outcome::kInterrupted, cl::Outcome::kSpawnFailed}) {
+  for (cl::Outcome o : {cl::Outcome::kFlightEnded, cl::Outcome::kAgentFailed,
+                        cl::Outcome::kChildFailed, cl::Outcome::kTimeout, cl::Outcome::kInterrupted,
+                        cl::Outcome::kSpawnFailed, cl::Outcome::kStartupTimeout}) {
     cl::RunEnd e = ended(o);
     e.interrupted = true;
     e.agent_died = true;
@@ -538,6 +578,7 @@ TEST(ExitStatus, OutcomesHaveTheirJsonNames) {
   EXPECT_STREQ(cl::to_string(cl::Outcome::kTimeout), "timeout");
   EXPECT_STREQ(cl::to_string(cl::Outcome::kInterrupted), "interrupted");
   EXPECT_STREQ(cl::to_string(cl::Outcome::kSpawnFailed), "spawn_failed");
+  EXPECT_STREQ(cl::to_string(cl::Outcome::kStartupTimeout), "startup_timeout");
 }
 
 }  // namespace exit_policy

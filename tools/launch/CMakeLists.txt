@@ -1,6 +1,6 @@
 # continuum-launch: the team launcher. Process management lives in a DDS-free
 # library so that tests can drive it with plain shell children.
-add_library(continuum_launchlib process.cpp launcher.cpp)
+add_library(continuum_launchlib process.cpp launcher.cpp startup.cpp)
 target_include_directories(continuum_launchlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Header-only use of the identity names (continuum/dds/grants.hpp); no Fast DDS.
 target_include_directories(continuum_launchlib PRIVATE ${PROJECT_SOURCE_DIR}/dds/include)

@@ -51,6 +51,10 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
       ->allow_extra_args(false);
   app.add_option("--timeout", o.timeout_s, "wall-clock limit of the flight in s (default 600)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--startup-timeout", o.startup_timeout_s,
+                 "wall-clock limit in s for every agent to match and the monitor to be ready "
+                 "(default 60, 120 with --secure); progress is reported on stderr meanwhile")
+      ->check(CLI::PositiveNumber);
   app.add_option("--takeoff-at", o.takeoff_at_s, "sim time of take-off in s (default 0.5)")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--start-at", o.start_at_s,
@@ -139,6 +143,8 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
 double default_start_at_s(const TeamConfig& cfg, double takeoff_at_s) {
   return takeoff_at_s + takeoff_climb_s(cfg) + kTakeoffSettle_s;
 }
+
+double default_startup_timeout_s(const Options& opt) { return opt.secure ? 120.0 : 60.0; }
 
 double flight_sim_time_limit_s(const Options& opt, const TeamConfig& cfg) {
   double plan_s = 0.0;
@@ -269,6 +275,10 @@ std::string identity_of(const std::string& process_name) {
   return {};
 }
 
+std::string matched_file(const RunFiles& files, int id) {
+  return (fs::path(files.matched_dir) / ("agent" + std::to_string(id) + ".matched")).string();
+}
+
 std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cfg,
                                         const std::string& bin_dir, int domain,
                                         const std::string& dds_profile, const RunFiles& files,
@@ -309,6 +319,8 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
     // would stall it too): each flies on what it has and the link's DEADLINE
     // says when that is too old.
     if (opt.time_mode == TimeMode::kRealtime) agent.argv.push_back("--realtime");
+    if (!files.matched_dir.empty())
+      agent.argv.insert(agent.argv.end(), {"--matched-file", matched_file(files, a.id)});
     out.push_back(std::move(agent));
   }
 
@@ -504,6 +516,8 @@ const char* to_string(Outcome o) {
       return "interrupted";
     case Outcome::kSpawnFailed:
       return "spawn_failed";
+    case Outcome::kStartupTimeout:
+      return "startup_timeout";
   }
   return "spawn_failed";
 }
@@ -556,6 +570,7 @@ nlohmann::json result_json(const RunResult& r) {
   j["processes"] = procs;
   j["outcome"] = r.outcome;
   j["exit_status"] = r.exit_status;
+  j["startup"] = r.startup;
   j["mission"] = {{"takeoff_time_s", r.takeoff_time_s},
                   {"mission_start_time_s", r.mission_start_time_s},
                   {"config_fingerprint", r.config_fingerprint}};

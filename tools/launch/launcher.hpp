@@ -29,6 +29,9 @@ struct Options {
   std::optional<int> domain;
   std::vector<std::string> sets;
   double timeout_s = 600.0;  ///< wall clock, from the first spawn to the monitor's end
+  /// Wall clock from the first spawn until every agent has matched and the
+  /// monitor is ready; default: default_startup_timeout_s().
+  std::optional<double> startup_timeout_s;
   double takeoff_at_s = 0.5;
   std::optional<double> start_at_s;  ///< default: default_start_at_s()
   std::string bin_dir;               ///< empty: the launcher's own directory
@@ -68,6 +71,11 @@ double default_start_at_s(const TeamConfig& cfg, double takeoff_at_s);
 /// landing, and kFlightSimTimeMargin_s; passed to continuum-sim --max-sim-time.
 inline constexpr double kFlightSimTimeMargin_s = 120.0;
 double flight_sim_time_limit_s(const Options& opt, const TeamConfig& cfg);
+
+/// How long a team may take to start without --startup-timeout: 60 s, 120 s
+/// secured (a lost authentication message is resent after 0.5 s, then
+/// doubling, so matching takes longer on a loaded machine).
+double default_startup_timeout_s(const Options& opt);
 
 /// $CONTINUUM_CONFIG_DIR, else the source tree's config/ (a compile definition).
 std::string default_config_dir();
@@ -132,14 +140,19 @@ struct RunFiles {
   std::string monitor_json;
   std::string log;            ///< empty: no --log for the monitor
   std::string monitor_ready;  ///< the monitor creates it once it has matched the team
+  /// Where each agent writes its --matched-file (matched_file()); empty: none.
+  std::string matched_dir;
 };
+/// Agent `id`'s --matched-file in files.matched_dir: it exists once the agent's
+/// readers of its in-neighbours' states have all matched.
+std::string matched_file(const RunFiles& files, int id);
 
 /// Command lines of the team, in spawn order: sim, agents (config order),
 /// monitor. Every one gets --config, the --sets and --domain, and the DDS
-/// profile in its environment. `monitor_live` hands the monitor the terminal.
-/// With dep.discovery_exe the discovery server comes first (name "discovery")
-/// and every team process gets ROS_DISCOVERY_SERVER; with opt.netns every
-/// command is wrapped in `ip netns exec PREFIX-<role>`.
+/// profile in its environment; each agent its --matched-file. `monitor_live` hands the monitor the
+/// terminal. With dep.discovery_exe the discovery server comes first (name "discovery") and every
+/// team process gets ROS_DISCOVERY_SERVER; with opt.netns every command is wrapped in `ip netns
+/// exec PREFIX-<role>`.
 std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cfg,
                                         const std::string& bin_dir, int domain,
                                         const std::string& dds_profile, const RunFiles& files,
@@ -151,14 +164,16 @@ int exit_code_from_monitor(const ExitStatus& s);
 
 /// How a run ended: the "outcome" of --json.
 enum class Outcome {
-  kFlightEnded,  ///< the monitor exited: the flight is over
-  kAgentFailed,  ///< the flight ended, but an agent died during it
-  kChildFailed,  ///< the simulator, the monitor or a helper ended first
-  kTimeout,      ///< --timeout passed (wall clock)
-  kInterrupted,  ///< a signal stopped the run
-  kSpawnFailed,  ///< the team could not be started or sent its mission
+  kFlightEnded,     ///< the monitor exited: the flight is over
+  kAgentFailed,     ///< the flight ended, but an agent died during it
+  kChildFailed,     ///< the simulator, the monitor or a helper ended first
+  kTimeout,         ///< --timeout passed (wall clock)
+  kInterrupted,     ///< a signal stopped the run
+  kSpawnFailed,     ///< the team could not be started or sent its mission
+  kStartupTimeout,  ///< the team did not match within --startup-timeout (wall clock)
 };
-/// flight_ended, agent_failed, child_failed, timeout, interrupted, spawn_failed.
+/// flight_ended, agent_failed, child_failed, timeout, interrupted, spawn_failed,
+/// startup_timeout.
 const char* to_string(Outcome o);
 
 /// What the launcher's exit status depends on, once the team is down.
@@ -182,7 +197,7 @@ nlohmann::json read_json_file(const std::string& path, std::string* error);
 
 /// What --json prints: sim_time_s, wall_time_s, real_time_factor (from the
 /// sim), domain, agents (the monitor's), monitor, sim, processes, and the
-/// launcher's own outcome, exit_status and mission timing.
+/// launcher's own outcome, exit_status, mission timing and startup times.
 struct RunResult {
   int domain = 0;
   std::string outcome;  ///< to_string(Outcome)
@@ -192,6 +207,7 @@ struct RunResult {
   std::uint64_t config_fingerprint = 0;
   nlohmann::json sim;      ///< null when the sim wrote no stats
   nlohmann::json monitor;  ///< null when the monitor wrote no summary
+  nlohmann::json startup;  ///< StartupProgress::json(); null if the team was never waited for
   std::vector<std::pair<std::string, std::string>> processes;  ///< name -> how it ended
 };
 nlohmann::json result_json(const RunResult& r);

@@ -31,6 +31,7 @@
 #include "launcher.hpp"
 #include "pki.hpp"
 #include "process.hpp"
+#include "startup.hpp"
 
 namespace cdds = continuum::dds;
 namespace cl = continuum::launch;
@@ -154,6 +155,7 @@ class Launcher {
     cl::RunResult result;
     cl::Outcome outcome = cl::Outcome::kSpawnFailed;
     cl::Clock::time_point deadline;
+    cl::Clock::time_point started;  ///< the first spawn
     std::vector<cl::Child*> sim, agents, monitor, discovery;
     std::string failure;  ///< why the team could not start or get its mission
     bool ended_early = false;
@@ -169,6 +171,7 @@ class Launcher {
   void spawn(Run& r, int domain, const std::string& bin_dir, const std::string& dds_profile,
              const cl::Deployment& dep);
   void wait_until_ready(Run& r, int domain);
+  cl::StartupState startup_state(const Run& r) const;
   void supervise(Run& r);
   int tear_down(Run& r, const std::string& bin_dir);
 
@@ -260,7 +263,7 @@ void Launcher::spawn(Run& r, int domain, const std::string& bin_dir, const std::
                      const cl::Deployment& dep) {
   if (!std::getenv("CONTINUUM_NO_SHM_CLEAN")) clean_dead_shm();
   r.files = cl::RunFiles{r.tmp.path() + "/sim_stats.json", r.tmp.path() + "/monitor.json", opt_.log,
-                         r.tmp.path() + "/monitor.ready"};
+                         r.tmp.path() + "/monitor.ready", r.tmp.path()};
   if (r.files.log.empty() && !opt_.plot_dir.empty()) r.files.log = r.tmp.path() + "/flight.csv";
   const bool monitor_live = !opt_.no_monitor_live && !opt_.json && ::isatty(STDOUT_FILENO);
 
@@ -273,8 +276,9 @@ void Launcher::spawn(Run& r, int domain, const std::string& bin_dir, const std::
 
   const auto commands =
       cl::team_commands(opt_, cfg_, bin_dir, domain, dds_profile, r.files, monitor_live, dep);
-  r.deadline = cl::Clock::now() + std::chrono::duration_cast<cl::Clock::duration>(
-                                      std::chrono::duration<double>(opt_.timeout_s));
+  r.started = cl::Clock::now();
+  r.deadline = r.started + std::chrono::duration_cast<cl::Clock::duration>(
+                               std::chrono::duration<double>(opt_.timeout_s));
 
   try {
     for (const auto& spawn_cmd : commands) {
@@ -293,28 +297,59 @@ void Launcher::spawn(Run& r, int domain, const std::string& bin_dir, const std::
   }
 }
 
-// Waits until the monitor has matched the team, then sends the MissionCommand.
+// Where each agent and the monitor are on their way to the flight.
+cl::StartupState Launcher::startup_state(const Run& r) const {
+  cl::StartupState s;
+  for (const auto& a : cfg_.agents) {
+    const auto c = std::find_if(r.agents.begin(), r.agents.end(), [&](const cl::Child* ch) {
+      return ch->name() == "agent " + std::to_string(a.id);
+    });
+    const cl::Child* child = c == r.agents.end() ? nullptr : *c;
+    s.agents.push_back(
+        cl::startup_of(a.id, child, child && fs::exists(cl::matched_file(r.files, a.id))));
+  }
+  s.monitor = cl::startup_of(0, r.monitor.empty() ? nullptr : r.monitor.front(),
+                             fs::exists(r.files.monitor_ready));
+  return s;
+}
+
+// Waits until every agent has matched its in-neighbours and the monitor the
+// team, reporting progress, then sends the MissionCommand.
 void Launcher::wait_until_ready(Run& r, int domain) {
+  cl::StartupProgress progress;
+  auto elapsed_s = [&] {
+    return std::chrono::duration<double>(cl::Clock::now() - r.started).count();
+  };
   // The monitor must see the flight from its first sample: in lockstep nothing
   // moves before the MissionCommand, so it goes out once the monitor has matched.
   if (r.failure.empty()) {
-    // Secured, a lost authentication message is resent after 0.5 s, then
-    // doubling (fixed in Fast DDS 2.9): on a loaded machine matching takes longer.
-    const int match_s = r.pki.empty() ? 60 : 120;
-    const auto give_up = cl::Clock::now() + std::chrono::seconds(match_s);
-    while (!std::filesystem::exists(r.files.monitor_ready)) {
-      if (cl::Clock::now() > give_up) {
-        r.failure = "the monitor did not match the team within " + std::to_string(match_s) + " s";
+    const double limit_s = opt_.startup_timeout_s.value_or(cl::default_startup_timeout_s(opt_));
+    for (;;) {
+      const cl::StartupState s = startup_state(r);
+      const double t = elapsed_s();
+      if (cl::ready(s)) {
+        say(progress.finish(t, s));
         break;
       }
+      if (t > limit_s) {
+        say(progress.finish(t, s));
+        r.outcome = cl::Outcome::kStartupTimeout;
+        say("the team did not match within " + fmt_s(limit_s) +
+            " s (--startup-timeout); tearing the team down");
+        r.ended_early = true;
+        break;
+      }
+      if (auto line = progress.update(t, s)) say(*line);
       auto ev = team_.step(std::chrono::milliseconds(20), &signals_);
       if (std::any_of(ev.signals.begin(), ev.signals.end(), is_interrupt)) {
+        say(progress.finish(elapsed_s(), startup_state(r)));
         r.outcome = cl::Outcome::kInterrupted;
         interrupted_ = true;
         r.ended_early = true;
         break;
       }
       if (!ev.exited.empty()) {
+        say(progress.finish(elapsed_s(), startup_state(r)));
         r.outcome = cl::Outcome::kChildFailed;
         say(ev.exited.front()->name() + " " + ev.exited.front()->status().describe() +
             " before the flight started; tearing the team down");
@@ -322,7 +357,10 @@ void Launcher::wait_until_ready(Run& r, int domain) {
         break;
       }
     }
+  } else {
+    say(progress.finish(elapsed_s(), startup_state(r)));  // who could not be started
   }
+  r.result.startup = progress.json();
 
   // Our own participant: it carries the MissionCommand for the whole run
   // (transient local, so a process that joins late still gets it).

@@ -1,0 +1,98 @@
+// The launcher's startup progress: how many agents are up and matched while a
+// team starts, when to say so, and who is missing when it gives up. Pure (no
+// processes, no clock): the launcher feeds it the state and the wall time.
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "process.hpp"
+
+namespace continuum::launch {
+
+/// Where one agent is on its way to the flight, as the launcher sees it.
+enum class AgentStage {
+  kNotStarted,  ///< not spawned (its spawn, or an earlier one, failed)
+  kExited,      ///< its process ended before the flight
+  kUp,          ///< running, its readers of the in-neighbours' states not all matched yet
+  kMatched,     ///< running, every in-neighbour reader matched (its --matched-file exists)
+};
+
+struct AgentStartup {
+  int id = 0;
+  AgentStage stage = AgentStage::kNotStarted;
+  std::string exit;  ///< kExited: how it ended, ExitStatus::describe() ("exited with status 1")
+  bool operator==(const AgentStartup&) const = default;
+};
+
+/// The stage of a process the launcher spawned (`c`, null if it was not) and
+/// whose readiness file exists or not (`matched`).
+AgentStartup startup_of(int id, const Child* c, bool matched);
+
+/// The team at one moment of its startup.
+struct StartupState {
+  std::vector<AgentStartup> agents;  ///< config order
+  /// kMatched once it matched every agent's state and the ground truth (its --ready-file).
+  AgentStartup monitor;
+  bool operator==(const StartupState&) const = default;
+};
+
+/// Every agent matched and the monitor ready: the flight can start.
+bool ready(const StartupState& s);
+std::size_t agents_up(const StartupState& s);  ///< kUp or kMatched
+std::size_t agents_matched(const StartupState& s);
+
+/// "37/40 agents up, 35/40 matched" and, while not ready, what is missing,
+/// grouped by what each lacks, in config order within a group: "4 7 12 (not
+/// matched), 19 (not started), 3 (exited with status 1), the monitor (not
+/// matched)" (the monitor, not counted in `max_ids`, as any agent). At most `max_ids` ids are
+/// listed (0: all); a group cut short ends in "... and K more", a group left out entirely reads "K
+/// more".
+std::string missing_list(const StartupState& s, std::size_t max_ids);
+
+struct StartupProgressOptions {
+  double min_interval_s = 1.0;  ///< wall time between two progress lines, at least
+  double repeat_s = 10.0;       ///< an unchanged state is said again after this long
+  std::size_t max_ids = 12;     ///< ids a progress line lists (the final line lists all)
+};
+
+/// When the launcher prints a progress line while the team starts, and the
+/// wall times of the milestones (s since the first spawn; measured by the
+/// caller's steady clock).
+class StartupProgress {
+ public:
+  explicit StartupProgress(StartupProgressOptions opt = {}) : opt_(opt) {}
+
+  /// Records the state at wall time t_s. Returns the line to print now: the
+  /// first state; a state that differs from the last one printed once
+  /// min_interval_s has passed since that line; an unchanged one after
+  /// repeat_s. Never for a ready state: finish() says that.
+  std::optional<std::string> update(double t_s, const StartupState& s);
+  /// Records the state at wall time t_s and returns the last line: "40/40
+  /// agents up, 40/40 matched, the monitor ready after 3.4 s" when ready,
+  /// else the same counts and "; missing " with every missing agent listed.
+  std::string finish(double t_s, const StartupState& s);
+
+  /// The first wall time at which every agent was up / matched / the team ready.
+  std::optional<double> all_up_s() const { return all_up_s_; }
+  std::optional<double> all_matched_s() const { return all_matched_s_; }
+  std::optional<double> ready_s() const { return ready_s_; }
+  /// {"all_up_s", "all_matched_s", "ready_s"}: those times, null if not reached.
+  nlohmann::json json() const;
+
+ private:
+  void record(double t_s, const StartupState& s);
+  std::string line(double t_s, const StartupState& s, std::size_t max_ids,
+                   const char* missing) const;
+
+  StartupProgressOptions opt_;
+  std::optional<StartupState> printed_;  ///< the state of the last line printed
+  double printed_at_s_ = 0.0;
+  std::optional<double> all_up_s_, all_matched_s_, ready_s_;
+};
+
+}  // namespace continuum::launch
