@@ -64,6 +64,16 @@ if [ "$FAKE_FAIL" = "$tag" ]; then
   # machine cannot turn its TERM handling into a kill.
   n=0
   while [ ! -e "$d/monitor.ready" ] && [ $n -lt 500 ]; do sleep 0.01; n=$((n + 1)); done
+  # An agent fails during the flight: once the launcher's startup is over
+  # (every agent of FAKE_TEAM matched, the monitor ready; bounded: 5 s).
+  if [ -n "$matched" ]; then
+    run=$(dirname "$matched")
+    for t in $FAKE_TEAM; do
+      case "$t" in agent-*) f="$run/agent${t#agent-}.matched" ;; *) continue ;; esac
+      while [ ! -e "$f" ] && [ $n -lt 500 ]; do sleep 0.01; n=$((n + 1)); done
+    done
+    while [ ! -e "$run/monitor.ready" ] && [ $n -lt 500 ]; do sleep 0.01; n=$((n + 1)); done
+  fi
   sleep 0.1
   echo "$tag failing" >&2
   exit 1

@@ -156,6 +156,10 @@ class Launcher {
     cl::Outcome outcome = cl::Outcome::kSpawnFailed;
     cl::Clock::time_point deadline;
     cl::Clock::time_point started;  ///< the first spawn
+    cl::StartupProgress progress;
+    double elapsed_s() const {
+      return std::chrono::duration<double>(cl::Clock::now() - started).count();
+    }
     std::vector<cl::Child*> sim, agents, monitor, discovery;
     std::string failure;  ///< why the team could not start or get its mission
     bool ended_early = false;
@@ -288,6 +292,8 @@ void Launcher::spawn(Run& r, int domain, const std::string& bin_dir, const std::
        : spawn_cmd.name == "discovery" ? r.discovery
                                        : r.agents)
           .push_back(&c);
+      // Spawning a large team takes seconds on a loaded machine.
+      if (auto line = r.progress.update(r.elapsed_s(), startup_state(r))) say(*line);
     }
     if (!r.discovery.empty())
       say("discovery server on " + cl::discovery_env(dep) +
@@ -300,13 +306,12 @@ void Launcher::spawn(Run& r, int domain, const std::string& bin_dir, const std::
 // Where each agent and the monitor are on their way to the flight.
 cl::StartupState Launcher::startup_state(const Run& r) const {
   cl::StartupState s;
-  for (const auto& a : cfg_.agents) {
-    const auto c = std::find_if(r.agents.begin(), r.agents.end(), [&](const cl::Child* ch) {
-      return ch->name() == "agent " + std::to_string(a.id);
-    });
-    const cl::Child* child = c == r.agents.end() ? nullptr : *c;
+  // r.agents holds the agents spawned so far, in config order (team_commands).
+  for (std::size_t i = 0; i < cfg_.agents.size(); ++i) {
+    const int id = cfg_.agents[i].id;
+    const cl::Child* child = i < r.agents.size() ? r.agents[i] : nullptr;
     s.agents.push_back(
-        cl::startup_of(a.id, child, child && fs::exists(cl::matched_file(r.files, a.id))));
+        cl::startup_of(id, child, child && fs::exists(cl::matched_file(r.files, id))));
   }
   s.monitor = cl::startup_of(0, r.monitor.empty() ? nullptr : r.monitor.front(),
                              fs::exists(r.files.monitor_ready));
@@ -316,10 +321,8 @@ cl::StartupState Launcher::startup_state(const Run& r) const {
 // Waits until every agent has matched its in-neighbours and the monitor the
 // team, reporting progress, then sends the MissionCommand.
 void Launcher::wait_until_ready(Run& r, int domain) {
-  cl::StartupProgress progress;
-  auto elapsed_s = [&] {
-    return std::chrono::duration<double>(cl::Clock::now() - r.started).count();
-  };
+  cl::StartupProgress& progress = r.progress;
+  auto elapsed_s = [&r] { return r.elapsed_s(); };
   // The monitor must see the flight from its first sample: in lockstep nothing
   // moves before the MissionCommand, so it goes out once the monitor has matched.
   if (r.failure.empty()) {
