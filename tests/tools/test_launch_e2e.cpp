@@ -67,6 +67,12 @@ TEST(LaunchE2e, SingleVehicleFlightEndsCleanly) {
   EXPECT_TRUE(j.at("monitor").is_object());
   EXPECT_EQ(j.at("agents"), j.at("monitor").at("agents"));
   EXPECT_TRUE(j.at("agents").contains("1"));
+  // The real agent's --matched-file and the monitor's --ready-file end the startup.
+  EXPECT_THAT(l.err, HasSubstr("continuum-launch: 1/1 agents up, 1/1 matched, the monitor ready "
+                               "after "));
+  const auto& up = j.at("startup");
+  EXPECT_LE(up.at("all_up_s").get<double>(), up.at("all_matched_s").get<double>());
+  EXPECT_LE(up.at("all_matched_s").get<double>(), up.at("ready_s").get<double>());
   // The domain is free again once the launcher is gone.
   const int domain = j.at("domain");
   EXPECT_TRUE(cl::DomainLock::try_acquire(domain)) << "domain " << domain << " still locked";
