@@ -144,7 +144,8 @@ struct RunFiles {
   std::string matched_dir;
 };
 /// Agent `id`'s --matched-file in files.matched_dir: it exists once the agent's
-/// readers of its in-neighbours' states have all matched.
+/// readers of the teammates' states it waits for (in-neighbours, other leaders)
+/// have all matched (AgentNode::in_neighbours_matched).
 std::string matched_file(const RunFiles& files, int id);
 
 /// Command lines of the team, in spawn order: sim, agents (config order),

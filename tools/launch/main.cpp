@@ -318,7 +318,7 @@ cl::StartupState Launcher::startup_state(const Run& r) const {
   return s;
 }
 
-// Waits until every agent has matched its in-neighbours and the monitor the
+// Waits until every agent has matched the teammates it waits for and the monitor the
 // team, reporting progress, then sends the MissionCommand.
 void Launcher::wait_until_ready(Run& r, int domain) {
   cl::StartupProgress& progress = r.progress;

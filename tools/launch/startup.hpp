@@ -18,8 +18,8 @@ namespace continuum::launch {
 enum class AgentStage {
   kNotStarted,  ///< not spawned (its spawn, or an earlier one, failed)
   kExited,      ///< its process ended before the flight
-  kUp,          ///< running, its readers of the in-neighbours' states not all matched yet
-  kMatched,     ///< running, every in-neighbour reader matched (its --matched-file exists)
+  kUp,          ///< running, its readers of the teammates' states not all matched yet
+  kMatched,     ///< running, every teammate state reader matched (its --matched-file exists)
 };
 
 struct AgentStartup {
