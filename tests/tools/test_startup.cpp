@@ -2,6 +2,8 @@
 // states and wall times: the counts, the missing list and when a line is due.
 #include "startup.hpp"
 
+#include "launcher.hpp"
+
 #include <gmock/gmock.h>
 #include <gtest/gtest.h>
 
@@ -180,4 +182,12 @@ TEST(StartupProgress, TheStageOfAProcess) {
   while (!ended.poll()) std::this_thread::sleep_for(std::chrono::milliseconds(2));
   EXPECT_EQ(cl::startup_of(2, &ended, true),
             (cl::AgentStartup{2, AgentStage::kExited, "exited with status 3"}));
+}
+
+TEST(StartupTimeout, GrowsWithTheTeamAndDoublesSecured) {
+  cl::Options o;
+  EXPECT_DOUBLE_EQ(cl::default_startup_timeout_s(o, 5), 65.0);
+  EXPECT_DOUBLE_EQ(cl::default_startup_timeout_s(o, 40), 100.0);
+  o.secure = true;
+  EXPECT_DOUBLE_EQ(cl::default_startup_timeout_s(o, 5), 130.0);
 }

@@ -51,9 +51,11 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
       ->allow_extra_args(false);
   app.add_option("--timeout", o.timeout_s, "wall-clock limit of the flight in s (default 600)")
       ->check(CLI::PositiveNumber);
-  app.add_option("--startup-timeout", o.startup_timeout_s,
-                 "wall-clock limit in s for every agent to match and the monitor to be ready "
-                 "(default 60, 120 with --secure); progress is reported on stderr meanwhile")
+  app.add_option(
+         "--startup-timeout", o.startup_timeout_s,
+         "wall-clock limit in s for every agent to match and the monitor to be ready "
+         "(default 60 + 1 per agent, twice that with --secure); progress is reported on stderr "
+         "meanwhile")
       ->check(CLI::PositiveNumber);
   app.add_option("--takeoff-at", o.takeoff_at_s, "sim time of take-off in s (default 0.5)")
       ->check(CLI::NonNegativeNumber);
@@ -144,7 +146,10 @@ double default_start_at_s(const TeamConfig& cfg, double takeoff_at_s) {
   return takeoff_at_s + takeoff_climb_s(cfg) + kTakeoffSettle_s;
 }
 
-double default_startup_timeout_s(const Options& opt) { return opt.secure ? 120.0 : 60.0; }
+double default_startup_timeout_s(const Options& opt, std::size_t agents) {
+  const double s = 60.0 + 1.0 * static_cast<double>(agents);
+  return opt.secure ? 2.0 * s : s;
+}
 
 double flight_sim_time_limit_s(const Options& opt, const TeamConfig& cfg) {
   double plan_s = 0.0;

@@ -326,7 +326,8 @@ void Launcher::wait_until_ready(Run& r, int domain) {
   // The monitor must see the flight from its first sample: in lockstep nothing
   // moves before the MissionCommand, so it goes out once the monitor has matched.
   if (r.failure.empty()) {
-    const double limit_s = opt_.startup_timeout_s.value_or(cl::default_startup_timeout_s(opt_));
+    const double limit_s =
+        opt_.startup_timeout_s.value_or(cl::default_startup_timeout_s(opt_, cfg_.agents.size()));
     for (;;) {
       const cl::StartupState s = startup_state(r);
       const double t = elapsed_s();
