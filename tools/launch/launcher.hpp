@@ -73,10 +73,9 @@ inline constexpr double kFlightSimTimeMargin_s = 120.0;
 double flight_sim_time_limit_s(const Options& opt, const TeamConfig& cfg);
 
 /// How long a team of `agents` may take to start without --startup-timeout:
-/// 60 s + 1 s per agent (spawning and discovery grow with the team: the
-/// 40-agent team took 41 s on the loaded 2-core machine, docs/launch.md),
-/// twice that secured (a lost authentication message is resent after 0.5 s,
-/// then doubling, so matching takes longer on a loaded machine).
+/// 60 s + 1 s per agent, because spawning and discovery grow with the team
+/// (docs/launch.md), twice that secured (a lost authentication message is
+/// resent after 0.5 s, then doubling, so matching takes longer under load).
 double default_startup_timeout_s(const Options& opt, std::size_t agents);
 
 /// $CONTINUUM_CONFIG_DIR, else the source tree's config/ (a compile definition).
