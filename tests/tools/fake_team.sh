@@ -10,17 +10,20 @@
 #   FAKE_SEGV           tag of a process that kills itself with SIGSEGV
 #   FAKE_STUBBORN       tag of a process that ignores SIGTERM
 #   FAKE_TEAM           tags the monitor waits to be ready before its countdown
+#   FAKE_UNMATCHED      tag of an agent that never writes its --matched-file
 name=$(basename "$0")
 name=${name#continuum-}
 tag=$name
 out=""
 ready=""
+matched=""
 prev=""
 for a in "$@"; do
   case "$prev" in
     --id) tag="$name-$a" ;;
     --stats-file | --json-file) out="$a" ;;
     --ready-file) ready="$a" ;;
+    --matched-file) matched="$a" ;;
   esac
   prev="$a"
 done
@@ -53,12 +56,24 @@ esac
 if [ "$FAKE_STUBBORN" = "$tag" ]; then trap 'note TERM' TERM; fi
 echo "$tag up"
 touch "$d/$tag.ready"
+# Like the real agent: "matched" at once (it has no real in-neighbours).
+if [ -n "$matched" ] && [ "$FAKE_UNMATCHED" != "$tag" ]; then echo '{}' >"$matched"; fi
 
 if [ "$FAKE_FAIL" = "$tag" ]; then
   # Fail once the monitor has set its traps (bounded: 5 s), so a loaded
   # machine cannot turn its TERM handling into a kill.
   n=0
   while [ ! -e "$d/monitor.ready" ] && [ $n -lt 500 ]; do sleep 0.01; n=$((n + 1)); done
+  # An agent fails during the flight: once the launcher's startup is over
+  # (every agent of FAKE_TEAM matched, the monitor ready; bounded: 5 s).
+  if [ -n "$matched" ]; then
+    run=$(dirname "$matched")
+    for t in $FAKE_TEAM; do
+      case "$t" in agent-*) f="$run/agent${t#agent-}.matched" ;; *) continue ;; esac
+      while [ ! -e "$f" ] && [ $n -lt 500 ]; do sleep 0.01; n=$((n + 1)); done
+    done
+    while [ ! -e "$run/monitor.ready" ] && [ $n -lt 500 ]; do sleep 0.01; n=$((n + 1)); done
+  fi
   sleep 0.1
   echo "$tag failing" >&2
   exit 1
