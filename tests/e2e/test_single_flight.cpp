@@ -30,7 +30,9 @@ json launch(const std::vector<std::string>& extra = {}) {
 
 /// Wall-clock figures differ from run to run by nature; everything else must not.
 json deterministic_part(json j) {
-  for (const char* k : {"wall_time_s", "real_time_factor", "domain", "processes"}) j.erase(k);
+  // startup: the launcher's wall-clock times until the team had matched.
+  for (const char* k : {"wall_time_s", "real_time_factor", "domain", "processes", "startup"})
+    j.erase(k);
   if (j.contains("sim")) {
     j["sim"].erase("wall_time_s");
     j["sim"].erase("real_time_factor");
