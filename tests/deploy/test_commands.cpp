@@ -14,7 +14,7 @@ continuum::TeamConfig five() {
                                      {});
 }
 
-const cl::RunFiles kFiles{"/t/sim.json", "/t/mon.json", "", "/t/ready"};
+const cl::RunFiles kFiles{"/t/sim.json", "/t/mon.json", "", "/t/ready", ""};
 
 bool has_env(const cl::SpawnOptions& s, const std::string& e) {
   return std::find(s.env.begin(), s.env.end(), e) != s.env.end();

@@ -71,19 +71,22 @@ json read(const std::string& f) {
 }  // namespace
 
 TEST_F(Matched, FollowerReportsOnlyOnceEveryInNeighbourIsMatched) {
-  // Follower 4 listens to 1, 3 and 5; with only 5 there it must not report.
+  // Follower 4 listens to 1, 3 and 5, and to leader 2 for the lost-leader
+  // rule (a lockstep input too): with any of them missing it must not report.
   start(4);
   start(5);
   EXPECT_FALSE(wait_for(file(4), std::chrono::milliseconds(1500)));
   start(1);
   start(3);
+  EXPECT_FALSE(wait_for(file(4), std::chrono::milliseconds(1500)));
+  start(2);
   ASSERT_TRUE(wait_for(file(4), std::chrono::seconds(20)));
   const json j = read(file(4));
   EXPECT_EQ(j["id"], 4);
   EXPECT_EQ(j["in_neighbour_readers"], 3);
   EXPECT_GT(j["matched_monotonic_s"].get<double>(), j["started_monotonic_s"].get<double>());
   EXPECT_GT(j["matched_unix_s"].get<double>(), 1.7e9);
-  // A leader subscribes to no agent: it reports at once.
+  // A leader has no in-neighbour; it reports once the other leaders matched.
   ASSERT_TRUE(wait_for(file(1), std::chrono::seconds(5)));
   EXPECT_EQ(read(file(1))["in_neighbour_readers"], 0);
 }
