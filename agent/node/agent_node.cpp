@@ -25,9 +25,9 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
       cfg_(cfg),
       opt_(opt),
       stack_(id, cfg),
-      sync_(health_limits(cfg.faults, opt.time_mode).confirm_s),
-      participant_(participant),
       limits_(health_limits(cfg.faults, opt.time_mode)),
+      sync_(limits_.confirm_s),
+      participant_(participant),
       sim_health_(limits_) {
   for (const AgentSpec& a : cfg.agents) team_ids_.insert(a.id);
   if (cfg.guard.enabled && !cfg.single_vehicle()) guard_.emplace(id, cfg);

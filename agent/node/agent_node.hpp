@@ -124,6 +124,7 @@ class AgentNode {
   /// Under mutex_: newest position of each teammate heard, as sync_states
   /// hands them on (the guard's input).
   std::map<int, Eigen::VectorXd> heard_;
+  HealthLimits limits_;
   /// Under mutex_: the lockstep inputs (in-neighbours, other leaders).
   StateSync sync_;
   dds::Participant& participant_;
@@ -169,7 +170,6 @@ class AgentNode {
   std::vector<std::unique_ptr<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>> leaders_;
   std::map<int, double> leader_stamp_;  ///< under mutex_
   std::optional<int> lost_leader_;
-  HealthLimits limits_;
   std::vector<std::unique_ptr<dds::AliveWatch>> watches_;  ///< in-neighbours' liveliness
   std::unique_ptr<dds::AliveWatch> sim_alive_;
   /// Under mutex_: teammates whose state DEADLINE passed with --realtime and
