@@ -1,6 +1,7 @@
 # continuum_agentlib: the onboard flight stack (DDS-free).
 add_library(continuum_agentlib
   src/attitude_controller.cpp
+  src/autopilot.cpp
   src/estimator.cpp
   src/flight_stack.cpp
   src/guard.cpp

@@ -1,5 +1,6 @@
 # continuum_simlib: quadrotor physics and sensor simulation (DDS-free).
 add_library(continuum_simlib
+  src/autopilots.cpp
   src/ground.cpp
   src/imu.cpp
   src/mocap.cpp
@@ -10,7 +11,8 @@ add_library(continuum_simlib
   src/wind.cpp
   src/world.cpp)
 target_include_directories(continuum_simlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
-target_link_libraries(continuum_simlib PUBLIC continuum_core)
+# The setpoint interface's autopilots are the agent library's own.
+target_link_libraries(continuum_simlib PUBLIC continuum_core continuum_agentlib)
 target_compile_options(continuum_simlib PRIVATE ${CONTINUUM_WARNINGS})
 
 # The DDS node (continuum-sim) lives in node/ and is added when present.

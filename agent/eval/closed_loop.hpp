@@ -8,10 +8,13 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "continuum/agent/flight_stack.hpp"
 #include "continuum/config.hpp"
+#include "continuum/schedule.hpp"
+#include "continuum/sim/autopilots.hpp"
 #include "continuum/sim/world.hpp"
 
 namespace continuum::agent::eval {
@@ -44,6 +47,7 @@ class ClosedLoop {
       starts.emplace_back(a.id, p);
     }
     world_ = std::make_unique<sim::World>(cfg.sim, starts);
+    if (cfg.vehicle.interface == VehicleInterface::kSetpoint) autopilots_.emplace(cfg);
     // Teammates' states of the previous tick, as the node would publish them.
     share_states();
   }
@@ -61,8 +65,26 @@ class ClosedLoop {
     for (auto& [id, s] : stacks_) f(s);
   }
 
-  /// One control period for every vehicle.
+  /// The vehicles' autopilots (setpoint interface), else none.
+  const sim::Autopilots* autopilots() const { return autopilots_ ? &*autopilots_ : nullptr; }
+
+  /// One control period for every vehicle. Setpoint interface: the flight
+  /// stacks decide once per state period on their autopilot's odometry, as
+  /// the agent processes do, and the autopilots fly every tick.
   void step() {
+    if (autopilots_) {
+      autopilots_->sense(*world_, mocap_ok);
+      const std::uint64_t k = world_->tick();
+      if (is_state_tick(k, cfg_.sim.control_rate_hz, cfg_.sim.mocap.rate_hz)) {
+        const double t = world_->time_s();
+        for (auto& [id, s] : stacks_)
+          autopilots_->set_setpoint(id, s.update(t, autopilots_->odometry(id)), t);
+        share_states();
+      }
+      autopilots_->actuate(*world_);
+      world_->step();
+      return;
+    }
     for (auto& [id, s] : stacks_) {
       const sim::SensorFrame& f = world_->sensors(id);
       if (mocap_ok(id, f.time_s))
@@ -99,6 +121,7 @@ class ClosedLoop {
   TeamConfig cfg_;
   std::unique_ptr<sim::World> world_;
   std::map<int, agent::FlightStack> stacks_;
+  std::optional<sim::Autopilots> autopilots_;
 };
 
 }  // namespace continuum::agent::eval

@@ -35,12 +35,18 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
   // Every periodic stream carries a DEADLINE (wall clock) sized to its rate,
   // the same on both ends so that they match (docs/topics.md); the 400 Hz
   // sensor and command streams only in real time, as the simulator's.
-  const double control_deadline = dds::control_deadline_s(cfg, opt.time_mode);
+  const double control_deadline = dds::vehicle_link_deadline_s(cfg, opt.time_mode);
   const double state_deadline = dds::state_deadline_s(cfg);
   // The simulator and teammates learn that this process died within one lease.
   alive_ = std::make_unique<dds::AliveToken>(participant_, dds::topics::alive(id), lease_s);
-  command_ = std::make_unique<dds::Writer<msg::MotorCommand, msg::MotorCommandPubSubType>>(
-      participant_, dds::topics::command(id), dds::Qos::kStream, dds::Watch{control_deadline, {}});
+  if (setpoint_interface())
+    setpoint_ = std::make_unique<dds::Writer<msg::SetpointCommand, msg::SetpointCommandPubSubType>>(
+        participant_, dds::topics::setpoint(id), dds::Qos::kStream,
+        dds::Watch{control_deadline, {}});
+  else
+    command_ = std::make_unique<dds::Writer<msg::MotorCommand, msg::MotorCommandPubSubType>>(
+        participant_, dds::topics::command(id), dds::Qos::kStream,
+        dds::Watch{control_deadline, {}});
   state_ = std::make_unique<dds::Writer<msg::AgentState, msg::AgentStatePubSubType>>(
       participant_, dds::topics::state(id), dds::Qos::kLossless, dds::Watch{state_deadline, {}});
   auto watch_teammate = [this, lease_s](int j) {
@@ -102,31 +108,20 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
         mission_cmd_ = c;
         cv_.notify_all();
       });
-  sensors_ = std::make_unique<dds::Reader<msg::SensorFrame, msg::SensorFramePubSubType>>(
-      participant_, dds::topics::sensors(id), dds::Qos::kStream,
-      [this](const msg::SensorFrame& f) {
-        frames_seen_.fetch_add(1);
-        {
-          std::lock_guard<std::mutex> lock(mutex_);
-          // Inline when nothing can make the step wait (no in-neighbours, the
-          // mission command is in, no backlog): saves a thread hop per tick on
-          // the lockstep critical path. Otherwise the run() thread takes it, so
-          // waiting never blocks Fast DDS's receive thread.
-          const bool inline_ok = mission_cmd_ && frames_.empty() && running_ &&
-                                 (!lockstep() || f.tick() == 0 ||
-                                  sync_.ready(state_tick_before(f), wall_s(Clock::now())));
-          if (!inline_ok) {
-            frames_.push_back(f);
-            cv_.notify_all();
-            return;
-          }
-        }
-        handle(f);
-      },
-      dds::Watch{control_deadline, [this] {
-                   std::lock_guard<std::mutex> lock(mutex_);
-                   if (flying()) ++sensor_deadlines_missed_;
-                 }});
+  auto frame_deadline = [this] {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (flying()) ++sensor_deadlines_missed_;
+  };
+  if (setpoint_interface())
+    vehicle_ = std::make_unique<dds::Reader<msg::VehicleFrame, msg::VehicleFramePubSubType>>(
+        participant_, dds::topics::odometry(id), dds::Qos::kStream,
+        [this](const msg::VehicleFrame& f) { on_frame(f); },
+        dds::Watch{control_deadline, frame_deadline});
+  else
+    sensors_ = std::make_unique<dds::Reader<msg::SensorFrame, msg::SensorFramePubSubType>>(
+        participant_, dds::topics::sensors(id), dds::Qos::kStream,
+        [this](const msg::SensorFrame& f) { on_frame(f); },
+        dds::Watch{control_deadline, frame_deadline});
   sim_alive_ = std::make_unique<dds::AliveWatch>(participant_, dds::topics::sim_alive(), lease_s,
                                                  [this](bool alive) {
                                                    std::lock_guard<std::mutex> lock(mutex_);
@@ -136,6 +131,27 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
                                                      sim_health_.token_lost(wall_s(Clock::now()));
                                                    cv_.notify_all();
                                                  });
+}
+
+void AgentNode::on_frame(const Frame& f) {
+  frames_seen_.fetch_add(1);
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    // Inline when nothing can make the step wait (no in-neighbours, the
+    // mission command is in, no backlog): saves a thread hop per tick on
+    // the lockstep critical path. Otherwise the run() thread takes it, so
+    // waiting never blocks Fast DDS's receive thread.
+    const std::uint64_t tick = tick_of(f);
+    const bool inline_ok =
+        mission_cmd_ && frames_.empty() && running_ &&
+        (!lockstep() || tick == 0 || sync_.ready(state_tick_before(tick), wall_s(Clock::now())));
+    if (!inline_ok) {
+      frames_.push_back(f);
+      cv_.notify_all();
+      return;
+    }
+  }
+  handle(f);
 }
 
 bool AgentNode::flying() const { return took_off_ && !done_.load() && !sim_lost_.load(); }
@@ -155,6 +171,7 @@ void AgentNode::on_state_deadline(int j) {
 
 AgentNode::~AgentNode() {
   sensors_.reset();
+  vehicle_.reset();
   sim_alive_.reset();
   mission_.reset();
   neighbors_.clear();
@@ -264,8 +281,8 @@ void AgentNode::heard(int j, std::uint64_t tick, const StateSample& sample) {
   cv_.notify_all();
 }
 
-std::uint64_t AgentNode::state_tick_before(const msg::SensorFrame& f) const {
-  return last_state_tick(f.tick() - 1, cfg_.sim.control_rate_hz, cfg_.sim.mocap.rate_hz);
+std::uint64_t AgentNode::state_tick_before(std::uint64_t tick) const {
+  return last_state_tick(tick - 1, cfg_.sim.control_rate_hz, cfg_.sim.mocap.rate_hz);
 }
 
 void AgentNode::sync_states(std::uint64_t up_to_tick, std::unique_lock<std::mutex>& lock) {
@@ -320,15 +337,16 @@ void AgentNode::feed_neighbors(std::uint64_t up_to_tick, double now_s) {
   }
 }
 
-void AgentNode::step(const msg::SensorFrame& f) {
-  const double t = f.time_s();
+void AgentNode::step(const Frame& f) {
+  const double t = time_of(f);
+  const std::uint64_t tick = tick_of(f);
   {
     std::unique_lock<std::mutex> lock(mutex_);
     // Lockstep determinism: the command's effect must not depend on which tick
     // it happened to arrive in, so no tick is answered before it is here.
     while (lockstep() && !mission_cmd_ && !stop_->load())
       cv_.wait_for(lock, std::chrono::milliseconds(50));
-    if (f.tick() > 0) sync_states(state_tick_before(f), lock);
+    if (tick > 0) sync_states(state_tick_before(tick), lock);
     if (mission_cmd_ && !mismatch_) {
       const msg::MissionCommand& m = *mission_cmd_;
       if (!started_mission_) {
@@ -372,22 +390,36 @@ void AgentNode::step(const msg::SensorFrame& f) {
                      "heard again\n",
                      id_, j, dds::state_deadline_s(cfg_), t);
       }
-    if (f.tick() > 0) feed_neighbors(state_tick_before(f), t);
+    if (tick > 0) feed_neighbors(state_tick_before(tick), t);
   }
-  take_sensors(f);
-  const MotorCommand cmd = stack_.update(t, last_imu_);
+  if (const auto* sensors = std::get_if<msg::SensorFrame>(&f)) {
+    take_sensors(*sensors);
+    last_cmd_ = stack_.update(t, last_imu_);
+  } else {
+    const auto& vehicle = std::get<msg::VehicleFrame>(f);
+    last_setpoint_ = stack_.update(t, dds::odometry_from_msg(vehicle));
+  }
   if (guard_ && stack_.mode() == FlightMode::kMission && !guard_->tripped()) check_guard(t);
-  // The state goes out before the command: the simulator starts the next tick
-  // only after every command, so neighbours' states of tick k precede tick k+1.
-  const bool state_tick = is_state_tick(f.tick(), cfg_.sim.control_rate_hz, cfg_.sim.mocap.rate_hz);
-  if (state_tick) publish_state(f.tick());
-  last_cmd_ = cmd;
-  msg::MotorCommand out = dds::to_msg(f.tick(), cmd);
+  // The state goes out before the answer: the simulator starts the next tick
+  // only after every answer, so neighbours' states of tick k precede tick k+1.
+  const bool state_tick = is_state_tick(tick, cfg_.sim.control_rate_hz, cfg_.sim.mocap.rate_hz);
+  if (state_tick) publish_state(tick);
   // Only on a state tick: the monitor must get the state saying "complete"
   // before the simulator stops.
   done_ = done_.load() || (state_tick && stack_.mission_complete());
-  out.flight_done(done_.load());
-  command_->write(out);
+  write_answer(tick);
+}
+
+void AgentNode::write_answer(std::uint64_t tick) {
+  if (setpoint_) {
+    msg::SetpointCommand out = dds::to_msg(tick, last_setpoint_);
+    out.flight_done(done_.load());
+    setpoint_->write(out);
+  } else {
+    msg::MotorCommand out = dds::to_msg(tick, last_cmd_);
+    out.flight_done(done_.load());
+    command_->write(out);
+  }
 }
 
 void AgentNode::check_guard(double t_s) {
@@ -452,18 +484,17 @@ void AgentNode::publish_state(std::uint64_t tick) {
   state_->write(state_msg_);
 }
 
-void AgentNode::handle(const msg::SensorFrame& f) {
+void AgentNode::handle(const Frame& f) {
   std::lock_guard<std::mutex> step_lock(step_mutex_);
+  const std::uint64_t tick = tick_of(f);
   // The simulator re-sends a frame it got no answer for; answer it again
   // (the command may have been lost) but step the flight stack once.
-  if (f.tick() == last_tick_) {
-    msg::MotorCommand out = dds::to_msg(f.tick(), last_cmd_);
-    out.flight_done(done_.load());
-    command_->write(out);
+  if (tick == last_tick_) {
+    write_answer(tick);
     return;
   }
-  if (last_tick_ != ~0ull && f.tick() < last_tick_) return;
-  last_tick_ = f.tick();
+  if (last_tick_ != ~0ull && tick < last_tick_) return;
+  last_tick_ = tick;
   step(f);
 }
 
@@ -480,7 +511,7 @@ void AgentNode::run(const std::atomic<bool>& stop) {
   }
   std::uint64_t seen = frames_seen_.load();
   while (!stop.load()) {
-    msg::SensorFrame f;
+    Frame f;
     {
       std::unique_lock<std::mutex> lock(mutex_);
       if (mismatch_) break;
@@ -488,7 +519,7 @@ void AgentNode::run(const std::atomic<bool>& stop) {
       // done (a live simulator sends a frame at least every 0.1 s, re-sending
       // one that got no answer). This loop turns every 50 ms.
       if (auto silent = sim_health_.turn(wall_s(Clock::now()), frames_seen_.load() > 0,
-                                         done_.load(), sensors_->matched() > 0)) {
+                                         done_.load(), vehicle_link_matched())) {
         sim_silent_s_ = *silent;
         sim_lost_ = true;
         break;

@@ -4,10 +4,12 @@
 // TokenHealth and leader_lost (peer_health.hpp); the node only feeds them.
 //
 // Topics (docs/topics.md), with their QoS preset (dds::Qos):
-//   writes continuum/agent/<id>/motor_command  kStream   (DEADLINE in real time)
+//   writes continuum/agent/<id>/motor_command  kStream   (DEADLINE in real time), motors
+//          continuum/agent/<id>/setpoint       kStream   (DEADLINE in real time), setpoint
 //          continuum/agent/<id>/state          kLossless (state DEADLINE)
 //          continuum/agent/<id>/alive          liveliness token (MANUAL_BY_TOPIC)
-//   reads  continuum/sim/vehicle/<id>/sensors  kStream   (DEADLINE in real time)
+//   reads  continuum/sim/vehicle/<id>/sensors  kStream   (DEADLINE in real time), motors
+//          continuum/sim/vehicle/<id>/odometry kStream   (DEADLINE in real time), setpoint
 //          continuum/mission                   kLatched
 //          continuum/agent/<j>/state           kLossless, in-neighbours j (local mode)
 //                                              and every other leader
@@ -25,6 +27,7 @@
 #include <optional>
 #include <set>
 #include <string>
+#include <variant>
 
 #include "continuum.h"
 #include "continuum/agent/flight_stack.hpp"
@@ -71,6 +74,10 @@ class AgentNode {
     return true;
   }
   std::size_t in_neighbour_readers() const { return neighbors_.size(); }
+  /// The simulator's frames for this vehicle (sensors or odometry) are matched.
+  bool vehicle_link_matched() const {
+    return (sensors_ ? sensors_->matched() : vehicle_->matched()) > 0;
+  }
   /// In-neighbour states rejected by check_state (never given to the stack).
   RejectCounts rejected_states() const;
   /// Mocap fixes, IMU samples and attitude estimates of the sensor frames rejected.
@@ -91,14 +98,28 @@ class AgentNode {
   std::uint64_t deadlines_missed() const;  ///< the sum of both
 
  private:
-  void handle(const msg::SensorFrame& f);  ///< dedupe, then step; serialised
-  void step(const msg::SensorFrame& f);
+  /// What the simulator sends this vehicle each exchange: a SensorFrame
+  /// (motors interface, every control tick) or a VehicleFrame (setpoint
+  /// interface, every state tick).
+  using Frame = std::variant<msg::SensorFrame, msg::VehicleFrame>;
+  static std::uint64_t tick_of(const Frame& f) {
+    return std::visit([](const auto& m) { return m.tick(); }, f);
+  }
+  static double time_of(const Frame& f) {
+    return std::visit([](const auto& m) { return m.time_s(); }, f);
+  }
+  bool setpoint_interface() const { return cfg_.vehicle.interface == VehicleInterface::kSetpoint; }
+  void on_frame(const Frame& f);  ///< DDS thread: inline, or queued for run()
+  void handle(const Frame& f);    ///< dedupe, then step; serialised
+  void step(const Frame& f);
+  /// The answer to the frame of `tick` (re-sent unchanged for a repeated frame).
+  void write_answer(std::uint64_t tick);
   void publish_state(std::uint64_t tick);
   void on_neighbor_sample(int j, const msg::AgentState& s);  ///< DDS thread
   /// Under mutex_: teammate j's state of `tick` arrived (in-neighbour or leader).
   void heard(int j, std::uint64_t tick, const StateSample& sample);
   /// The last state tick before frame f's tick: the states f's step may use.
-  std::uint64_t state_tick_before(const msg::SensorFrame& f) const;
+  std::uint64_t state_tick_before(std::uint64_t tick) const;
   /// Under mutex_: in lockstep, waits (at most the neighbour wait, wall) for
   /// states_in(up_to_tick); then hands the states heard up to that tick (all
   /// of them in real time) to the loss rule and the guard.
@@ -131,8 +152,10 @@ class AgentNode {
 
   std::unique_ptr<dds::AliveToken> alive_;
   std::unique_ptr<dds::Writer<msg::MotorCommand, msg::MotorCommandPubSubType>> command_;
+  std::unique_ptr<dds::Writer<msg::SetpointCommand, msg::SetpointCommandPubSubType>> setpoint_;
   std::unique_ptr<dds::Writer<msg::AgentState, msg::AgentStatePubSubType>> state_;
   std::unique_ptr<dds::Reader<msg::SensorFrame, msg::SensorFramePubSubType>> sensors_;
+  std::unique_ptr<dds::Reader<msg::VehicleFrame, msg::VehicleFramePubSubType>> vehicle_;
   std::unique_ptr<dds::Reader<msg::MissionCommand, msg::MissionCommandPubSubType>> mission_;
   std::vector<std::unique_ptr<dds::Reader<msg::AgentState, msg::AgentStatePubSubType>>> neighbors_;
 
@@ -141,7 +164,7 @@ class AgentNode {
   bool running_ = false;
   mutable std::mutex mutex_;
   std::condition_variable cv_;
-  std::deque<msg::SensorFrame> frames_;
+  std::deque<Frame> frames_;
   /// Per in-neighbour: received states not yet given to the stack, as (tick, state).
   std::map<int, std::deque<std::pair<std::uint64_t, NeighborState>>> pending_;
   std::optional<msg::MissionCommand> mission_cmd_;
@@ -151,6 +174,7 @@ class AgentNode {
   std::uint64_t last_tick_ = ~0ull;
   std::uint64_t neighbor_timeouts_ = 0;
   MotorCommand last_cmd_{};
+  VehicleSetpoint last_setpoint_{};
   std::atomic<bool> done_{false};  ///< flight_done sent (read by run() too)
   const std::atomic<bool>* stop_ = nullptr;
   msg::AgentState state_msg_;

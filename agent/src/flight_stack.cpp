@@ -9,25 +9,18 @@ namespace continuum::agent {
 
 namespace {
 
-// Soft start of the landing / failsafe descent so the velocity loop is not
-// stepped; also the time before the land detector may judge stillness.
-constexpr double kDescentRampS = 0.5;
-
-double ramp(double t_s) { return std::clamp(t_s / kDescentRampS, 0.0, 1.0); }
+double ramp(double t_s) { return LandDetector::ramp(t_s); }
 
 }  // namespace
 
 FlightStack::FlightStack(int id, const TeamConfig& cfg)
     : cp_(cfg.control),
       mocap_loss_land_s_(cfg.faults.mocap_loss_land_s),
-      vehicle_(cfg.sim.vehicle),
       altitude_m_(cfg.team.altitude_m),
       nominal_dt_s_(1.0 / cfg.sim.control_rate_hz),
       guidance_(id, cfg),
-      estimator_(make_estimator(cfg.control, 1.0 / cfg.sim.mocap.rate_hz)),
-      pos_(cfg.control.position, cfg.control.velocity, cfg.sim.vehicle),
-      att_(cfg.control.attitude, cfg.control.rate, cfg.sim.vehicle),
-      mixer_(cfg.sim.vehicle) {
+      autopilot_(cfg),
+      land_(cfg.control.land_detect_s) {
   // The climb: the altitude in 2-D, each vehicle's own plan height in 3-D.
   altitude_m_ = guidance_.start_height_m();
   if (!guidance_.is_leader() && guidance_.follower_mode() == FollowerMode::kLocal)
@@ -35,9 +28,9 @@ FlightStack::FlightStack(int id, const TeamConfig& cfg)
   status_.mocap_age_s = std::numeric_limits<double>::infinity();
 }
 
-void FlightStack::on_mocap(const MocapSample& s) { estimator_->on_mocap(s); }
+void FlightStack::on_mocap(const MocapSample& s) { autopilot_.on_mocap(s); }
 
-void FlightStack::on_attitude(const AttitudeEstimate& a) { attitude_ = a; }
+void FlightStack::on_attitude(const AttitudeEstimate& a) { autopilot_.on_attitude(a); }
 
 void FlightStack::on_neighbor(const NeighborState& s) {
   if (neighbors_) neighbors_->update(s);
@@ -88,13 +81,12 @@ void FlightStack::start_takeoff(double t_s, const StateEstimate& est) {
   takeoff_profile_ = Quintic(est.position_m, target, std::max(T, 1e-3));
   takeoff_t0_s_ = t_s;
   takeoff_started_ = true;
-  pos_.reset();
-  att_.reset();
+  autopilot_.reset_controllers();
 }
 
 void FlightStack::enter_mode(FlightMode m, double t_s, const StateEstimate& est) {
   entered_ = m;
-  still_s_ = 0.0;
+  land_.reset();
   switch (m) {
     case FlightMode::kTakeoff:
       // The climb starts from the first fix (start_takeoff); until then the
@@ -112,8 +104,7 @@ void FlightStack::enter_mode(FlightMode m, double t_s, const StateEstimate& est)
       break;
     case FlightMode::kLanded:
       flew_plan_ = plan_finished_;
-      pos_.reset();
-      att_.reset();
+      autopilot_.reset_controllers();
       break;
     case FlightMode::kIdle:
     case FlightMode::kMission:
@@ -123,20 +114,8 @@ void FlightStack::enter_mode(FlightMode m, double t_s, const StateEstimate& est)
 }
 
 bool FlightStack::touchdown(double t_s, double dt_s, const StateEstimate& est, double descent_m_s) {
-  // Judged only on a fresh fix: a held estimate looks still while falling.
-  const bool fresh =
-      estimator_->has_mocap() && t_s - estimator_->last_mocap_stamp_s() <= cp_.mocap_reset_s;
-  if (!fresh || t_s - modes_.mode_since_s() < kDescentRampS) {
-    still_s_ = 0.0;
-    return false;
-  }
-  // Commanded down but not moving: the ground holds the vehicle.
-  if (std::abs(est.velocity_m_s.z()) < 0.5 * descent_m_s) {
-    still_s_ += dt_s;
-  } else {
-    still_s_ = 0.0;
-  }
-  return still_s_ >= cp_.land_detect_s;
+  return land_.update(mocap_age_s_ <= cp_.mocap_reset_s, t_s - modes_.mode_since_s(), dt_s,
+                      est.velocity_m_s.z(), descent_m_s);
 }
 
 PositionSetpoint FlightStack::mission_setpoint(double t_s, bool* fallback, Vec3* global) {
@@ -169,13 +148,37 @@ PositionSetpoint FlightStack::mission_setpoint(double t_s, bool* fallback, Vec3*
   return sp;
 }
 
-MotorCommand FlightStack::update(double t_s, const ImuSample& imu) {
+double FlightStack::step_dt(double t_s) {
   const double dt = last_t_s_ ? std::clamp(t_s - *last_t_s_, 0.0, 0.1) : nominal_dt_s_;
   last_t_s_ = t_s;
-  estimator_->on_imu(t_s, imu.accel_m_s2, attitude_.attitude);
-  const StateEstimate est = estimator_->estimate(t_s);
-  const double mocap_age = estimator_->has_mocap() ? t_s - estimator_->last_mocap_stamp_s()
-                                                   : std::numeric_limits<double>::infinity();
+  return dt;
+}
+
+MotorCommand FlightStack::update(double t_s, const ImuSample& imu) {
+  const double dt = step_dt(t_s);
+  const StateEstimate est = autopilot_.sense(t_s, imu);
+  const VehicleSetpoint sp = decide(t_s, dt, est, autopilot_.mocap_age_s(t_s));
+  const MotorCommand cmd = autopilot_.actuate(sp);
+  status_.mocap_gaps = autopilot_.estimator().gaps();
+  status_.motors_saturated = autopilot_.saturated();
+  return cmd;
+}
+
+VehicleSetpoint FlightStack::update(double t_s, const Odometry& odometry) {
+  const double dt = step_dt(t_s);
+  StateEstimate est;
+  est.position_m = odometry.position_m;
+  est.velocity_m_s = odometry.velocity_m_s;
+  est.valid = odometry.valid;
+  const VehicleSetpoint sp = decide(t_s, dt, est, t_s - odometry.last_fix_stamp_s);
+  status_.mocap_gaps = odometry.mocap_gaps;
+  status_.motors_saturated = odometry.saturated;
+  return sp;
+}
+
+VehicleSetpoint FlightStack::decide(double t_s, double dt, const StateEstimate& est,
+                                    double mocap_age) {
+  mocap_age_s_ = mocap_age;
 
   // Mocap lost for longer than the estimator can bridge: nothing tells the
   // vehicle where it is, so it stops flying the plan and comes down level.
@@ -215,7 +218,7 @@ MotorCommand FlightStack::update(double t_s, const ImuSample& imu) {
       // above the flight altitude (motors off rather than pushing forever).
       if (mocap_age > cp_.mocap_reset_s &&
           t_s - modes_.mode_since_s() >
-              (1.5 * altitude_m_ + 0.5) / cp_.failsafe_descent_m_s + kDescentRampS)
+              (1.5 * altitude_m_ + 0.5) / cp_.failsafe_descent_m_s + LandDetector::kRamp_s)
         in.touchdown = true;
       break;
     case FlightMode::kIdle:
@@ -228,23 +231,23 @@ MotorCommand FlightStack::update(double t_s, const ImuSample& imu) {
 
   const FlightMode mode = modes_.mode();
   const double in_mode_s = t_s - modes_.mode_since_s();
-  const Quat& q = attitude_.attitude;
   PositionSetpoint sp;
   sp.position_m = est.position_m;
   Vec3 global = est.position_m;
   bool fallback = false;
-  ThrustTarget target;
-  bool motors_on = true;
+  VehicleSetpoint out;
+  out.stamp_s = t_s;
+  out.armed = true;
   status_.plan_time_s = 0.0;
 
   switch (mode) {
     case FlightMode::kIdle:
     case FlightMode::kLanded:
-      motors_on = false;
+      out.armed = false;
       break;
     case FlightMode::kTakeoff:
       if (!takeoff_started_) {
-        motors_on = false;
+        out.armed = false;
         break;
       }
       sp.position_m = takeoff_profile_.position(t_s - takeoff_t0_s_);
@@ -271,35 +274,15 @@ MotorCommand FlightStack::update(double t_s, const ImuSample& imu) {
   }
 
   if (mode == FlightMode::kFailsafe) {
-    if (mocap_age <= cp_.mocap_reset_s) {
-      const Vec3 v_cmd(0.0, 0.0, -cp_.failsafe_descent_m_s * ramp(in_mode_s));
-      const Vec3 a = pos_.update_velocity(v_cmd, Vec3::Zero(), est.velocity_m_s, dt,
-                                          Eigen::Vector3<bool>(false, false, true));
-      target = pos_.thrust_target(a, q);
-    } else {
-      // No fix: open loop, thrust short of the weight by the nominal drag at
-      // the descent speed, so the nominal vehicle settles at that speed.
-      target.thrust_N =
-          vehicle_.mass_kg * kGravity_m_s2 - vehicle_.drag_N_s_m.z() * cp_.failsafe_descent_m_s;
-      target.attitude = Quat::Identity();
-    }
-  } else if (motors_on) {
-    const Vec3 a = pos_.update(sp, est.position_m, est.velocity_m_s, dt);
-    target = pos_.thrust_target(a, q);
+    // Vertical velocity only; without a fix the autopilot descends open loop.
+    out.velocity_m_s.z() = -cp_.failsafe_descent_m_s * ramp(in_mode_s);
+  } else if (out.armed) {
+    out.position_m = sp.position_m;
+    // The autopilot's own altitude, so the landing is velocity-controlled in z.
+    if (mode == FlightMode::kLand) out.position_m.z() = kNaN;
+    out.velocity_m_s = sp.velocity_m_s;
+    out.acceleration_m_s2 = sp.acceleration_m_s2;
   }
-
-  MotorCommand cmd;
-  bool saturated = false;
-  if (motors_on) {
-    const Vec3 torque = att_.update(q, target.attitude, imu.gyro_rad_s, dt, last_saturated_);
-    const Mixer::Result r = mixer_.mix(Wrench{target.thrust_N, torque});
-    cmd = r.command;
-    saturated = r.saturated;
-  } else {
-    pos_.reset();
-    att_.reset();
-  }
-  last_saturated_ = saturated;
 
   status_.stamp_s = t_s;
   status_.mode = mode;
@@ -307,12 +290,10 @@ MotorCommand FlightStack::update(double t_s, const ImuSample& imu) {
   status_.velocity_m_s = est.velocity_m_s;
   status_.desired_position_m = sp.position_m;
   status_.global_desired_m = global;
-  status_.mocap_gaps = estimator_->gaps();
   status_.stale_neighbor_events = neighbors_ ? neighbors_->stale_events() : 0;
   status_.using_fallback = fallback;
   status_.mocap_age_s = mocap_age;
-  status_.motors_saturated = saturated;
-  return cmd;
+  return out;
 }
 
 }  // namespace continuum::agent

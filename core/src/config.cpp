@@ -505,6 +505,30 @@ void emit_canonical(YAML::Emitter& e, const YAML::Node& n) {
   }
 }
 
+VehicleInterfaceParams parse_vehicle_interface(const yaml::Node& n) {
+  n.expect_map();
+  n.allow_keys({"interface", "setpoint_timeout", "setpoint_loss_hold"});
+  VehicleInterfaceParams p;
+  if (auto c = n.optional("interface")) {
+    const std::string v = c->as<std::string>();
+    if (v == "motors")
+      p.interface = VehicleInterface::kMotors;
+    else if (v == "setpoint")
+      p.interface = VehicleInterface::kSetpoint;
+    else
+      c->fail("expected motors or setpoint, found " + v);
+  }
+  auto positive_s = [](const yaml::Node& c) {
+    const double v = c.as<double>();
+    if (!std::isfinite(v) || v <= 0.0 || v > 60.0)
+      c.fail("must be a time in (0, 60] s, found " + c.raw().Scalar());
+    return v;
+  };
+  if (auto c = n.optional("setpoint_timeout")) p.setpoint_timeout_s = positive_s(*c);
+  if (auto c = n.optional("setpoint_loss_hold")) p.setpoint_loss_hold_s = positive_s(*c);
+  return p;
+}
+
 SecurityParams parse_security(const yaml::Node& n) {
   n.expect_map();
   n.allow_keys({"enabled", "pki", "protection", "domains", "validity_days", "organization"});
@@ -546,6 +570,10 @@ SecurityParams parse_security(const yaml::Node& n) {
 }  // namespace
 
 const char* to_string(Protection p) { return p == Protection::kSign ? "sign" : "encrypt"; }
+
+const char* to_string(VehicleInterface v) {
+  return v == VehicleInterface::kSetpoint ? "setpoint" : "motors";
+}
 
 const AgentSpec& TeamConfig::agent(int id) const {
   for (const auto& a : agents)
@@ -627,10 +655,10 @@ TeamConfig parse_sections(const yaml::Node& root, bool designed) {
   }
   if (designed)
     root.allow_keys({"schema", "team", "agents", "simulation", "control", "faults", "security",
-                     "obstacles", "guard", "mission"});
+                     "obstacles", "guard", "vehicle", "mission"});
   else
     root.allow_keys({"schema", "team", "agents", "plan", "simulation", "control", "faults",
-                     "security", "obstacles", "guard"});
+                     "security", "obstacles", "guard", "vehicle"});
   TeamConfig cfg;
   cfg.file = root.source().file;
   cfg.team = parse_team(root["team"], designed);
@@ -657,6 +685,8 @@ TeamConfig parse_sections(const yaml::Node& root, bool designed) {
     cfg.faults = parse_fault_params(*f);
   if (auto s = root.optional("security"); s && !s->raw().IsNull())
     cfg.security = parse_security(*s);
+  if (auto v = root.optional("vehicle"); v && !v->raw().IsNull())
+    cfg.vehicle = parse_vehicle_interface(*v);
   cfg.fingerprint = fnv1a64(canonical_yaml(root));
   return cfg;
 }

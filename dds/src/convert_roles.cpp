@@ -1,6 +1,8 @@
 #include "continuum/dds/convert_roles.hpp"
 
 #include <algorithm>
+#include <cmath>
+#include <limits>
 
 namespace continuum::dds {
 
@@ -39,6 +41,95 @@ void to_msg(const agent::AgentStatus& s, msg::AgentState& out) {
   out.mocap_gaps(s.mocap_gaps);
   out.stale_neighbor_events(s.stale_neighbor_events);
   out.using_fallback(s.using_fallback);
+}
+
+namespace {
+
+std::uint64_t to_us(double t_s) {
+  return t_s <= 0.0 ? 0 : static_cast<std::uint64_t>(std::llround(t_s * 1e6));
+}
+
+template <std::size_t N>
+void put(std::array<double, N>& out, const Vec3& v) {
+  for (int i = 0; i < 3; ++i) out[static_cast<std::size_t>(i)] = v[i];
+}
+
+Vec3 get(const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]); }
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+}  // namespace
+
+void to_msg(std::uint64_t tick, double time_s, const agent::Odometry& o,
+            std::uint64_t mocap_lost_total, msg::VehicleFrame& out) {
+  out.tick(tick);
+  out.time_s(time_s);
+  msg::VehicleOdometry& od = out.odometry();
+  od.timestamp(to_us(time_s));
+  od.timestamp_sample(to_us(o.stamp_s));
+  od.pose_frame(1);
+  put(od.position(), o.position_m);
+  od.q() = {o.attitude.w(), o.attitude.x(), o.attitude.y(), o.attitude.z()};
+  od.velocity_frame(1);
+  put(od.velocity(), o.velocity_m_s);
+  put(od.angular_velocity(), o.rate_rad_s);
+  od.position_variance() = {kNaN, kNaN, kNaN};
+  od.orientation_variance() = {kNaN, kNaN, kNaN};
+  od.velocity_variance() = {kNaN, kNaN, kNaN};
+  od.reset_counter(0);
+  od.quality(o.valid ? 1 : 0);
+  out.last_fix_stamp_s(o.last_fix_stamp_s);
+  out.mocap_gaps(o.mocap_gaps);
+  out.armed(o.armed);
+  out.saturated(o.saturated);
+  out.failsafe(o.failsafe);
+  out.mocap_lost_total(mocap_lost_total);
+}
+
+agent::Odometry odometry_from_msg(const msg::VehicleFrame& m) {
+  const msg::VehicleOdometry& od = m.odometry();
+  agent::Odometry o;
+  // The estimate's own time is in the frame exactly; the microseconds are
+  // for a bridge.
+  o.stamp_s = m.time_s();
+  o.valid = od.quality() > 0;
+  o.position_m = get(od.position());
+  o.velocity_m_s = get(od.velocity());
+  o.attitude = Quat(od.q()[0], od.q()[1], od.q()[2], od.q()[3]);
+  o.rate_rad_s = get(od.angular_velocity());
+  o.last_fix_stamp_s = m.last_fix_stamp_s();
+  o.mocap_gaps = m.mocap_gaps();
+  o.armed = m.armed();
+  o.saturated = m.saturated();
+  o.failsafe = m.failsafe();
+  return o;
+}
+
+msg::SetpointCommand to_msg(std::uint64_t tick, const agent::VehicleSetpoint& sp) {
+  msg::SetpointCommand m;
+  m.tick(tick);
+  msg::TrajectorySetpoint& t = m.setpoint();
+  t.timestamp(to_us(sp.stamp_s));
+  put(t.position(), sp.position_m);
+  put(t.velocity(), sp.velocity_m_s);
+  put(t.acceleration(), sp.acceleration_m_s2);
+  t.jerk() = {kNaN, kNaN, kNaN};
+  t.yaw(sp.yaw_rad);
+  t.yawspeed(kNaN);
+  m.armed(sp.armed);
+  return m;
+}
+
+agent::VehicleSetpoint setpoint_from_msg(const msg::SetpointCommand& m) {
+  const msg::TrajectorySetpoint& t = m.setpoint();
+  agent::VehicleSetpoint sp;
+  sp.stamp_s = static_cast<double>(t.timestamp()) * 1e-6;
+  sp.armed = m.armed();
+  sp.position_m = get(t.position());
+  sp.velocity_m_s = get(t.velocity());
+  sp.acceleration_m_s2 = get(t.acceleration());
+  sp.yaw_rad = t.yaw();
+  return sp;
 }
 
 monitor::StateFrame state_frame_from_msg(const msg::AgentState& m, int topic_id) {

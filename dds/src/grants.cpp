@@ -23,9 +23,12 @@ Grant tidied(Grant g) {
 
 Grant agent_grant(const TeamConfig& cfg, int id) {
   const AgentSpec& me = cfg.agent(id);
-  Grant g{agent_identity(id),
-          {topics::command(id), topics::state(id), topics::alive(id)},
-          {topics::sensors(id), topics::sim_alive(), topics::mission()}};
+  const bool setpoint = cfg.vehicle.interface == VehicleInterface::kSetpoint;
+  Grant g{
+      agent_identity(id),
+      {setpoint ? topics::setpoint(id) : topics::command(id), topics::state(id), topics::alive(id)},
+      {setpoint ? topics::odometry(id) : topics::sensors(id), topics::sim_alive(),
+       topics::mission()}};
   std::vector<int> peers = me.role == Role::kFollower ? me.neighbors : std::vector<int>{};
   for (int l : cfg.leader_ids()) peers.push_back(l);
   for (int j : peers) {
@@ -38,9 +41,10 @@ Grant agent_grant(const TeamConfig& cfg, int id) {
 
 Grant sim_grant(const TeamConfig& cfg) {
   Grant g{kSimIdentity, {topics::ground_truth(), topics::sim_alive()}, {topics::mission()}};
+  const bool setpoint = cfg.vehicle.interface == VehicleInterface::kSetpoint;
   for (const AgentSpec& a : cfg.agents) {
-    g.publish.push_back(topics::sensors(a.id));
-    g.subscribe.push_back(topics::command(a.id));
+    g.publish.push_back(setpoint ? topics::odometry(a.id) : topics::sensors(a.id));
+    g.subscribe.push_back(setpoint ? topics::setpoint(a.id) : topics::command(a.id));
     g.subscribe.push_back(topics::alive(a.id));
   }
   return tidied(std::move(g));

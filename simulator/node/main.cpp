@@ -94,6 +94,10 @@ int main(int argc, char** argv) {
   j["wall_time_s"] = s.wall_time_s;
   j["real_time_factor"] = s.wall_time_s > 0 ? s.sim_time_s / s.wall_time_s : 0.0;
   j["ticks"] = s.ticks;
+  j["exchanges"] = s.exchanges;
+  j["vehicle_interface"] = continuum::to_string(cfg.vehicle.interface);
+  j["rejected_setpoints"] = nlohmann::json::object();
+  for (const auto& [id, n] : s.rejected_setpoints) j["rejected_setpoints"][std::to_string(id)] = n;
   j["late_commands"] = s.late_commands;
   j["contacts"] = s.contacts;
   j["crashes"] = s.crashes;

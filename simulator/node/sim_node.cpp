@@ -1,6 +1,7 @@
 #include "sim_node.hpp"
 
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <thread>
 
@@ -36,27 +37,41 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
       participant_(opt.domain_id, "continuum-sim", opt.security_dir),
       health_(cfg.agents.size(), opt.time_mode, health_limits(cfg.faults, opt.time_mode)) {
   vehicles_.reserve(cfg.agents.size());
+  const bool setpoint = cfg.vehicle.interface == VehicleInterface::kSetpoint;
+  if (setpoint) autopilots_.emplace(cfg);
   // Every periodic stream carries a DEADLINE sized to its rate, the same on
-  // both ends so that they match (the 400 Hz ones in real time only).
-  const double control_deadline = dds::control_deadline_s(cfg, opt.time_mode);
+  // both ends so that they match (the vehicle links in real time only).
+  const double control_deadline = dds::vehicle_link_deadline_s(cfg, opt.time_mode);
   const double state_deadline = dds::state_deadline_s(cfg);
   alive_ = std::make_unique<dds::AliveToken>(participant_, dds::topics::sim_alive(),
                                              cfg.faults.liveliness_lease_s);
   for (std::size_t i = 0; i < cfg.agents.size(); ++i) {
     Vehicle v;
     v.id = cfg.agents[i].id;
-    v.sensors = std::make_unique<dds::Writer<msg::SensorFrame, msg::SensorFramePubSubType>>(
-        participant_, dds::topics::sensors(v.id), dds::Qos::kStream,
-        dds::Watch{control_deadline, {}});
+    if (setpoint)
+      v.odometry = std::make_unique<dds::Writer<msg::VehicleFrame, msg::VehicleFramePubSubType>>(
+          participant_, dds::topics::odometry(v.id), dds::Qos::kStream,
+          dds::Watch{control_deadline, {}});
+    else
+      v.sensors = std::make_unique<dds::Writer<msg::SensorFrame, msg::SensorFramePubSubType>>(
+          participant_, dds::topics::sensors(v.id), dds::Qos::kStream,
+          dds::Watch{control_deadline, {}});
     vehicles_.push_back(std::move(v));
   }
   // Readers last: their callbacks index vehicles_, which must not move any more.
   for (std::size_t i = 0; i < vehicles_.size(); ++i) {
-    vehicles_[i].command =
-        std::make_unique<dds::Reader<msg::MotorCommand, msg::MotorCommandPubSubType>>(
-            participant_, dds::topics::command(vehicles_[i].id), dds::Qos::kStream,
-            [this, i](const msg::MotorCommand& c) { on_command(i, c); },
-            dds::Watch{control_deadline, [this, i] { on_command_deadline(i); }});
+    if (setpoint)
+      vehicles_[i].setpoint =
+          std::make_unique<dds::Reader<msg::SetpointCommand, msg::SetpointCommandPubSubType>>(
+              participant_, dds::topics::setpoint(vehicles_[i].id), dds::Qos::kStream,
+              [this, i](const msg::SetpointCommand& c) { on_setpoint(i, c); },
+              dds::Watch{control_deadline, [this, i] { on_command_deadline(i); }});
+    else
+      vehicles_[i].command =
+          std::make_unique<dds::Reader<msg::MotorCommand, msg::MotorCommandPubSubType>>(
+              participant_, dds::topics::command(vehicles_[i].id), dds::Qos::kStream,
+              [this, i](const msg::MotorCommand& c) { on_command(i, c); },
+              dds::Watch{control_deadline, [this, i] { on_command_deadline(i); }});
     vehicles_[i].alive = std::make_unique<dds::AliveWatch>(
         participant_, dds::topics::alive(vehicles_[i].id), cfg.faults.liveliness_lease_s,
         [this, i](bool alive) { on_liveliness(i, alive); });
@@ -78,22 +93,48 @@ SimNode::~SimNode() {
   mission_.reset();
   for (auto& v : vehicles_) {
     v.command.reset();
+    v.setpoint.reset();
     v.alive.reset();
   }
 }
 
-void SimNode::on_command(std::size_t index, const msg::MotorCommand& c) {
-  std::lock_guard<std::mutex> lock(mutex_);
+bool SimNode::take_answer(std::size_t index, std::uint64_t tick, bool flight_done) {
   Vehicle& v = vehicles_[index];
   // Duplicates (re-sent frames) and stale ticks are ignored: one answer per tick.
-  if (c.tick() != current_tick_ || health_.answered_tick(index, c.tick()) || health_.lost(index))
-    return;
-  health_.answered(index, c.tick(), wall_s(Clock::now()));
-  v.last = dds::from_msg(c);
-  v.done = c.flight_done();
+  if (tick != current_tick_ || health_.answered_tick(index, tick) || health_.lost(index))
+    return false;
+  health_.answered(index, tick, wall_s(Clock::now()));
+  v.done = flight_done;
   if (v.done) health_.done(index);
   ++answers_;
   cv_.notify_all();
+  return true;
+}
+
+void SimNode::on_command(std::size_t index, const msg::MotorCommand& c) {
+  std::lock_guard<std::mutex> lock(mutex_);
+  if (take_answer(index, c.tick(), c.flight_done())) vehicles_[index].last = dds::from_msg(c);
+}
+
+void SimNode::on_setpoint(std::size_t index, const msg::SetpointCommand& c) {
+  const agent::VehicleSetpoint sp = dds::setpoint_from_msg(c);
+  std::lock_guard<std::mutex> lock(mutex_);
+  Vehicle& v = vehicles_[index];
+  // NaN means "not controlled"; an infinity is no setpoint at all. It still
+  // answers the tick (the agent is alive): the autopilot flies the last one.
+  const bool bad = sp.position_m.array().isInf().any() || sp.velocity_m_s.array().isInf().any() ||
+                   sp.acceleration_m_s2.array().isInf().any() || std::isinf(sp.yaw_rad);
+  if (!take_answer(index, c.tick(), c.flight_done())) return;
+  if (bad) {
+    if (stats_.rejected_setpoints[v.id]++ == 0)
+      std::fprintf(stderr,
+                   "continuum-sim: agent %d: rejected a setpoint with an infinite component at t "
+                   "= %.3f s; counting further ones\n",
+                   v.id, world_time_s_.load());
+    return;
+  }
+  v.last_setpoint = sp;
+  v.fresh_setpoint = true;
 }
 
 void SimNode::on_liveliness(std::size_t index, bool alive) {
@@ -140,14 +181,23 @@ std::size_t SimNode::live_vehicles() const {
   return n;
 }
 
-void SimNode::cut_lost_vehicles() {
+void SimNode::handle_lost_vehicles() {
   for (std::size_t i = 0; i < vehicles_.size(); ++i) {
     Vehicle& v = vehicles_[i];
-    if (!health_.lost(i) || v.motors_cut) continue;
-    v.motors_cut = true;
+    if (!health_.lost(i) || v.lost_handled) continue;
+    v.lost_handled = true;
+    stats_.lost_agents[v.id] = world_.time_s();
+    if (setpoint_interface()) {
+      // A companion computer died: the autopilot flies on and, without
+      // setpoints, holds and lands by itself.
+      std::fprintf(stderr,
+                   "continuum-sim: agent %d lost at t = %.3f s: its autopilot holds after %.3f s "
+                   "without a setpoint, then lands\n",
+                   v.id, world_.time_s(), cfg_.vehicle.setpoint_timeout_s);
+      continue;
+    }
     // What a vehicle whose flight computer died does: its ESCs stop, it falls.
     world_.stop_motors(v.id);
-    stats_.lost_agents[v.id] = world_.time_s();
     std::fprintf(stderr, "continuum-sim: agent %d lost at t = %.3f s: motors stopped\n", v.id,
                  world_.time_s());
   }
@@ -158,16 +208,14 @@ bool SimNode::wait_for_team(const std::atomic<bool>& stop) {
   for (;;) {
     if (stop.load()) return false;
     bool ready = have_mission_.load() || realtime();
-    for (const auto& v : vehicles_)
-      ready = ready && v.sensors->matched() > 0 && v.command->matched() > 0;
+    for (const auto& v : vehicles_) ready = ready && v.link_matched() > 0;
     const bool truth_ready = truth_->matched() >= opt_.truth_readers;
     if (ready && truth_ready) return true;
     if (Clock::now() - last_report > std::chrono::seconds(5)) {
       last_report = Clock::now();
       std::string missing;
       for (const auto& v : vehicles_)
-        if (v.sensors->matched() == 0 || v.command->matched() == 0)
-          missing += " " + std::to_string(v.id);
+        if (v.link_matched() == 0) missing += " " + std::to_string(v.id);
       std::fprintf(stderr, "continuum-sim: waiting for%s%s%s\n",
                    missing.empty() ? "" : (" agents" + missing).c_str(),
                    truth_ready ? "" : " (a ground-truth reader)",
@@ -178,14 +226,20 @@ bool SimNode::wait_for_team(const std::atomic<bool>& stop) {
   }
 }
 
-void SimNode::publish_sensors() {
+void SimNode::publish_frames() {
   for (auto& v : vehicles_) {
-    // Nobody reads a cut vehicle's frames any more; writing them would only
+    // Nobody reads a lost vehicle's frames any more; writing them would only
     // fill a dead process's shared-memory port.
-    if (v.motors_cut) continue;
+    if (v.lost_handled) continue;
     const SensorFrame& s = world_.sensors(v.id);
-    dds::to_msg(s, frame_);
-    v.sensors->write(frame_);
+    if (v.odometry) {
+      dds::to_msg(world_.tick(), world_.time_s(), autopilots_->odometry(v.id), s.mocap_lost_total,
+                  vehicle_frame_);
+      v.odometry->write(vehicle_frame_);
+    } else {
+      dds::to_msg(s, frame_);
+      v.sensors->write(frame_);
+    }
   }
 }
 
@@ -217,24 +271,30 @@ bool SimNode::run(const std::atomic<bool>& stop) {
   while (!stop.load()) {
     const std::uint64_t k = world_.tick();
     if (opt_.max_sim_time_s > 0 && world_.time_s() >= opt_.max_sim_time_s) break;
-    {
+    // Motors: an exchange every tick. Setpoint: one per state period, the
+    // autopilots flying the ticks between on the setpoints of the last one.
+    const bool state_tick = is_state_tick(k, rate, state_rate);
+    const bool exchange = !setpoint_interface() || state_tick;
+    if (exchange) {
       std::lock_guard<std::mutex> lock(mutex_);
       answers_ = 0;
       current_tick_ = k;
     }
     world_time_s_.store(world_.time_s());
-    if (is_state_tick(k, rate, state_rate)) publish_truth();
+    if (state_tick) publish_truth();
+    if (setpoint_interface()) autopilots_->sense(world_);
     const auto sent = Clock::now();
-    publish_sensors();
+    if (exchange) publish_frames();
     std::unique_lock<std::mutex> lock(mutex_);
-    health_.tick_sent(k, wall_s(sent));
+    if (exchange) health_.tick_sent(k, wall_s(sent));
     if (realtime()) {
       const auto deadline = wall0 + std::chrono::duration_cast<Clock::duration>(period * (k + 1));
       cv_.wait_until(lock, deadline, [&] { return stop.load(); });
-      for (std::size_t i = 0; i < vehicles_.size(); ++i)
-        if (!health_.answered_tick(i, k) && !health_.lost(i)) ++stats_.late_commands;
+      if (exchange)
+        for (std::size_t i = 0; i < vehicles_.size(); ++i)
+          if (!health_.answered_tick(i, k) && !health_.lost(i)) ++stats_.late_commands;
       check_silent();
-    } else {
+    } else if (exchange) {
       // Lockstep: wait for every vehicle; re-send the frame now and then in
       // case a volatile reader matched just after the first write or a
       // best-effort sample was lost (a re-send costs one duplicate answer).
@@ -247,7 +307,7 @@ bool SimNode::run(const std::atomic<bool>& stop) {
           if (answers_ >= live_vehicles()) break;
           if (Clock::now() > give_up) break;
           lock.unlock();
-          publish_sensors();
+          publish_frames();
           lock.lock();
         }
       }
@@ -260,23 +320,35 @@ bool SimNode::run(const std::atomic<bool>& stop) {
       }
     }
     if (stop.load()) break;
-    if (!realtime())
-      stats_.roundtrip_us.push_back(static_cast<float>(
-          std::chrono::duration<double, std::micro>(Clock::now() - sent).count()));
+    if (exchange) {
+      ++stats_.exchanges;
+      if (!realtime())
+        stats_.roundtrip_us.push_back(static_cast<float>(
+            std::chrono::duration<double, std::micro>(Clock::now() - sent).count()));
+    }
     bool all_done = true;
     for (std::size_t i = 0; i < vehicles_.size(); ++i) {
-      const Vehicle& v = vehicles_[i];
-      world_.set_command(v.id, v.last);
+      Vehicle& v = vehicles_[i];
+      bool vehicle_down = true;
+      if (setpoint_interface()) {
+        if (v.fresh_setpoint) autopilots_->set_setpoint(v.id, v.last_setpoint, world_.time_s());
+        v.fresh_setpoint = false;
+        // A lost agent's autopilot is still landing its vehicle.
+        vehicle_down = autopilots_->disarmed(v.id) || world_.truth(v.id).motors_stopped;
+      } else {
+        world_.set_command(v.id, v.last);
+      }
       // A lost vehicle cannot say it is done; the others finishing ends the flight.
-      all_done = all_done && (v.done || health_.lost(i));
+      all_done = all_done && (v.done || (health_.lost(i) && vehicle_down));
     }
-    cut_lost_vehicles();
+    handle_lost_vehicles();
     lock.unlock();
     if (all_done) {
       flight_over_.store(true);
       stats_.flight_done = true;
       break;
     }
+    if (setpoint_interface()) autopilots_->actuate(world_);
     world_.step();
     stats_.ticks++;
     // One progress line a user (and a test) can wait for: the plan begins now.
@@ -289,7 +361,9 @@ bool SimNode::run(const std::atomic<bool>& stop) {
   flight_over_.store(true);
   stats_.wall_time_s = std::chrono::duration<double>(Clock::now() - wall0).count();
   // Offered deadlines of the flight only: an idle stream after it misses them.
-  for (const auto& v : vehicles_) stats_.sensor_deadlines_missed += v.sensors->deadlines_missed();
+  for (const auto& v : vehicles_)
+    stats_.sensor_deadlines_missed +=
+        v.sensors ? v.sensors->deadlines_missed() : v.odometry->deadlines_missed();
   // The flight is over but the team may still be reading: stay until stopped.
   while (stats_.flight_done && !stop.load())
     std::this_thread::sleep_for(std::chrono::milliseconds(20));

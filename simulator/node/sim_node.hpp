@@ -1,18 +1,25 @@
 // The simulator's DDS node: wires sim::World to per-vehicle topics and owns
-// the clock. Lockstep: tick k's SensorFrames go out, and the world advances
-// only when every vehicle's MotorCommand for tick k is in. Real time: ticks
-// are paced by the wall clock and a late command is replaced by the last one.
-// When an agent is taken for lost is continuum::AgentsHealth (peer_health.hpp).
+// the clock. Motors interface: tick k's SensorFrames go out, and in lockstep
+// the world advances only when every vehicle's MotorCommand for tick k is in.
+// Setpoint interface: the vehicles' autopilots (sim::Autopilots) fly beside
+// the physics every tick; at each state tick the VehicleFrames go out, and in
+// lockstep the world advances the next state period only when every
+// vehicle's SetpointCommand for that tick is in. Real time: ticks are paced by
+// the wall clock and a late answer is replaced by the last one. When an agent
+// is taken for lost is continuum::AgentsHealth (peer_health.hpp).
 //
 // Topics (docs/topics.md), with their QoS preset (dds::Qos):
-//   writes continuum/sim/vehicle/<id>/sensors  kStream   (DEADLINE in real time), per vehicle
-//          continuum/sim/ground_truth          kLossless (state DEADLINE)
-//          continuum/sim/alive                 liveliness token (MANUAL_BY_TOPIC)
-//   reads  continuum/agent/<id>/motor_command  kStream   (DEADLINE in real time), per vehicle
-//          continuum/agent/<id>/alive          each agent's token
-//          continuum/mission                   kLatched
+//   writes continuum/sim/vehicle/<id>/sensors   kStream   (DEADLINE in real time), motors
+//          continuum/sim/vehicle/<id>/odometry  kStream   (DEADLINE in real time), setpoint
+//          continuum/sim/ground_truth           kLossless (state DEADLINE)
+//          continuum/sim/alive                  liveliness token (MANUAL_BY_TOPIC)
+//   reads  continuum/agent/<id>/motor_command   kStream   (DEADLINE in real time), motors
+//          continuum/agent/<id>/setpoint        kStream   (DEADLINE in real time), setpoint
+//          continuum/agent/<id>/alive           each agent's token
+//          continuum/mission                    kLatched
 #pragma once
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -27,6 +34,7 @@
 #include "continuum/dds/alive.hpp"
 #include "continuum/dds/dds.hpp"
 #include "continuum/peer_health.hpp"
+#include "continuum/sim/autopilots.hpp"
 #include "continuum/sim/world.hpp"
 #include "continuumPubSubTypes.h"
 
@@ -47,14 +55,16 @@ struct SimStats {
   double sim_time_s = 0.0;
   double wall_time_s = 0.0;
   std::uint64_t ticks = 0;
+  std::uint64_t exchanges = 0;  ///< ticks at which the vehicles' answers were collected
   std::uint64_t late_commands = 0;
   std::vector<int> crashes;
   std::size_t contacts = 0;
   std::map<int, std::uint64_t> mocap_lost;
   std::vector<int> unresponsive;  ///< agents that stopped answering in lockstep
-  /// Agents whose command writer lost its liveliness (the process died): the
-  /// vehicle's motors were stopped at `lost_at_s` (simulated time) and the
-  /// simulator went on without it.
+  /// Agents whose command writer lost its liveliness (the process died) at
+  /// `lost_at_s` (simulated time): the simulator went on without it. Motors
+  /// interface: the vehicle's motors were stopped then. Setpoint interface:
+  /// its autopilot, without setpoints, holds and lands.
   std::map<int, double> lost_agents;
   /// DEADLINEs missed during the flight (wall clock; in lockstep, moments the
   /// exchange fell that far behind real time): offered by the sensor-frame
@@ -62,7 +72,10 @@ struct SimStats {
   std::uint64_t sensor_deadlines_missed = 0;
   std::map<int, std::uint64_t> command_deadlines_missed;
   bool flight_done = false;  ///< every agent landed after its plan
-  /// Wall time from sending tick k's frames to the last command of tick k (us), lockstep only.
+  /// Setpoints rejected (an infinite component), per agent.
+  std::map<int, std::uint64_t> rejected_setpoints;
+  /// Wall time from sending tick k's frames to the last answer of tick k (us),
+  /// lockstep only, per exchange.
   std::vector<float> roundtrip_us;
 };
 
@@ -79,23 +92,40 @@ class SimNode {
  private:
   struct Vehicle {
     int id;
+    // Motors interface.
     std::unique_ptr<dds::Writer<msg::SensorFrame, msg::SensorFramePubSubType>> sensors;
     std::unique_ptr<dds::Reader<msg::MotorCommand, msg::MotorCommandPubSubType>> command;
+    // Setpoint interface.
+    std::unique_ptr<dds::Writer<msg::VehicleFrame, msg::VehicleFramePubSubType>> odometry;
+    std::unique_ptr<dds::Reader<msg::SetpointCommand, msg::SetpointCommandPubSubType>> setpoint;
     std::unique_ptr<dds::AliveWatch> alive;  ///< its agent's liveliness token
     MotorCommand last{};
-    bool done = false;        ///< its agent said the flight is over
-    bool motors_cut = false;  ///< lost (health_), and the world was told
+    agent::VehicleSetpoint last_setpoint;
+    bool fresh_setpoint = false;  ///< last_setpoint not yet given to the autopilot
+    bool done = false;            ///< its agent said the flight is over
+    bool lost_handled = false;    ///< lost (health_), and the world was told
+    std::size_t link_matched() const {
+      return sensors ? std::min(sensors->matched(), command->matched())
+                     : std::min(odometry->matched(), setpoint->matched());
+    }
   };
 
   bool realtime() const { return opt_.time_mode == TimeMode::kRealtime; }
   bool wait_for_team(const std::atomic<bool>& stop);
-  void publish_sensors();
+  bool setpoint_interface() const { return autopilots_.has_value(); }
+  /// The vehicles' frames of the current tick: sensors, or odometry.
+  void publish_frames();
   void publish_truth();
   void on_command(std::size_t index, const msg::MotorCommand& c);
+  void on_setpoint(std::size_t index, const msg::SetpointCommand& c);
+  /// Under mutex_: an answer for the current tick from vehicle `index`, unless
+  /// a duplicate or stale; returns whether it counts.
+  bool take_answer(std::size_t index, std::uint64_t tick, bool flight_done);
   void on_liveliness(std::size_t index, bool alive);
   void on_command_deadline(std::size_t index);
-  /// Stops the motors of newly lost vehicles (run thread: the world is not shared).
-  void cut_lost_vehicles();           ///< under mutex_
+  /// Newly lost vehicles: motors stopped (motors interface) or left to their
+  /// autopilot's setpoint-loss failsafe (run thread: the world is not shared).
+  void handle_lost_vehicles();        ///< under mutex_
   std::size_t live_vehicles() const;  ///< under mutex_
   /// Marks lost the vehicles health_ takes for lost or hung, saying so.
   void check_silent();  ///< under mutex_
@@ -103,6 +133,7 @@ class SimNode {
   TeamConfig cfg_;
   SimNodeOptions opt_;
   World world_;
+  std::optional<Autopilots> autopilots_;  ///< setpoint interface only
   dds::Participant participant_;
   std::unique_ptr<dds::AliveToken> alive_;
   std::vector<Vehicle> vehicles_;
@@ -122,6 +153,7 @@ class SimNode {
   AgentsHealth health_;  ///< under mutex_: answers and tokens of the agents (wall clock)
   SimStats stats_;
   msg::SensorFrame frame_;  // reused: GroundTruth/SensorFrame are large-ish
+  msg::VehicleFrame vehicle_frame_;
   msg::GroundTruth truth_msg_;
 };
 

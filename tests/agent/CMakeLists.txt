@@ -4,6 +4,6 @@ foreach(t test_mixer test_attitude_controller test_position_controller test_esti
   continuum_test(${t} SOURCES ${t}.cpp LIBS continuum_agentlib LABELS unit)
 endforeach()
 # Closed loop against the simulator (agent/eval's harness links the simulator).
-foreach(t test_closed_loop_single test_closed_loop_team test_mocap_loss)
+foreach(t test_closed_loop_single test_closed_loop_team test_mocap_loss test_autopilot)
   continuum_test(${t} SOURCES ${t}.cpp LIBS continuum_agent_eval LABELS unit)
 endforeach()

@@ -24,6 +24,11 @@ TeamConfig square(EstimatorKind est = EstimatorKind::kDerivativeFilter) {
   return cfg;
 }
 
+// Every mode of a whole flight, in order.
+const std::vector<FlightMode> kFullFlight = {FlightMode::kIdle, FlightMode::kTakeoff,
+                                             FlightMode::kHold, FlightMode::kMission,
+                                             FlightMode::kLand, FlightMode::kLanded};
+
 struct Flight {
   std::vector<FlightMode> modes;  // every mode entered, in order
   DeviationStats hover;           // |r - r_d| over the 2 s before t0 (mission, holding the start)
@@ -74,10 +79,7 @@ TEST(ClosedLoopSingle, TakeoffHoverSquareLand) {
   std::printf("derivative_filter: hover mean %.2f max %.2f cm; square mean %.2f max %.2f cm\n",
               100 * f.hover.mean_m(), 100 * f.hover.max_m, 100 * f.mission.mean_m(),
               100 * f.mission.max_m);
-  const std::vector<FlightMode> expected = {FlightMode::kIdle, FlightMode::kTakeoff,
-                                            FlightMode::kHold, FlightMode::kMission,
-                                            FlightMode::kLand, FlightMode::kLanded};
-  EXPECT_EQ(f.modes, expected);
+  EXPECT_EQ(f.modes, kFullFlight);
   EXPECT_TRUE(f.complete);
   EXPECT_FALSE(f.crashed);
   EXPECT_NEAR(f.max_altitude_m, 1.5, 0.05);
@@ -183,4 +185,29 @@ TEST(ClosedLoopSingle, RejectsCommandsThatDoNotFitTheMode) {
   EXPECT_EQ(s.status().rejected_commands, 2u);
   EXPECT_EQ(s.mode(), FlightMode::kIdle);
   for (double u : cl.world().truth(1).motor_speed_rad_s) EXPECT_EQ(u, 0.0);
+}
+
+// The setpoint interface: the same flight stack decides at the state rate on
+// the autopilot's odometry, the same autopilot flies at the control rate in
+// the simulator. The setpoint is held for a state period (as PX4 holds a
+// TrajectorySetpoint), so the tracking error grows a little, by at most the
+// distance flown in one period.
+TEST(ClosedLoopSingle, SetpointInterfaceFliesTheSquareAsTheMotorsInterfaceDoes) {
+  const Flight motors = fly(square());
+  TeamConfig cfg = square();
+  cfg.vehicle.interface = VehicleInterface::kSetpoint;
+  const Flight sp = fly(cfg);
+  std::printf(
+      "setpoint interface: hover mean %.2f cm; square mean %.2f max %.2f cm (motors %.2f / "
+      "%.2f / %.2f)\n",
+      100 * sp.hover.mean_m(), 100 * sp.mission.mean_m(), 100 * sp.mission.max_m,
+      100 * motors.hover.mean_m(), 100 * motors.mission.mean_m(), 100 * motors.mission.max_m);
+  EXPECT_EQ(sp.modes, kFullFlight);
+  EXPECT_TRUE(sp.complete);
+  EXPECT_FALSE(sp.crashed);
+  EXPECT_LT(sp.end_z_m, 0.01);
+  const double period_m = 0.5 / 60.0;  // v_max times one state period
+  EXPECT_LT(sp.hover.mean_m(), motors.hover.mean_m() + 0.01);
+  EXPECT_LT(sp.mission.mean_m(), motors.mission.mean_m() + period_m);
+  EXPECT_LT(sp.mission.max_m, motors.mission.max_m + 2 * period_m);
 }

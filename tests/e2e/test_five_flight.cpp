@@ -2,10 +2,14 @@
 // (simulator, five agents, monitor) in lockstep.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "recorded.hpp"
 #include "run.hpp"
 
 using continuum::test::bin;
@@ -72,7 +76,38 @@ TEST(FiveAgentFlight, GlobalModeHoldsEveryConstraintTwiceIdentically) {
 
   const json b = launch("config/five_agent.yaml", {});
   EXPECT_EQ(flight_figures(a).dump(), flight_figures(b).dump());
+  continuum::test::expect_as_recorded(a, "five_agent");
   std::filesystem::remove_all(dir);
+}
+
+// The setpoint interface: the agents send trajectory setpoints at 60 Hz and
+// the simulator's autopilots fly them. The same team holds every constraint,
+// repeatably, with deviations near the motors interface's (the setpoint is
+// held for a state period, as PX4 holds one).
+TEST(FiveAgentFlight, SetpointInterfaceHoldsEveryConstraintTwiceIdentically) {
+  const std::vector<std::string> setpoint{"--set", "vehicle.interface=setpoint"};
+  const json a = launch("config/five_agent.yaml", setpoint);
+  ASSERT_TRUE(a.contains("monitor")) << a.dump(2);
+  EXPECT_TRUE(a["monitor"]["held"].get<bool>());
+  for (const char* c : {"containment", "collision", "local_deviation", "global_deviation"})
+    EXPECT_GT(a["monitor"]["constraints"][c]["worst_margin_m"].get<double>(), 0.0) << c;
+  const json b = launch("config/five_agent.yaml", setpoint);
+  EXPECT_EQ(flight_figures(a).dump(), flight_figures(b).dump());
+  // One exchange per state period, not per control tick.
+  ASSERT_TRUE(a.contains("sim")) << a.dump(2);
+  const double ticks = a["sim"]["ticks"].get<double>();
+  const double exchanges = a["sim"]["exchanges"].get<double>();
+  EXPECT_NEAR(ticks / exchanges, 400.0 / 60.0, 0.1);
+  // Near the paper's figures of the motors interface (tests/e2e/recorded).
+  std::ifstream in(source("tests/e2e/recorded/five_agent.json"));
+  const json motors = json::parse(in);
+  for (int id = 1; id <= 5; ++id) {
+    const std::string key = "agent." + std::to_string(id) + ".global_deviation";
+    const double m = motors[key][0].get<double>();
+    const double s = a["agents"][std::to_string(id)]["global_deviation"]["mean"].get<double>();
+    std::printf("agent %d global deviation mean: setpoint %.4f m, motors %.4f m\n", id, s, m);
+    EXPECT_LT(s, m + 0.02) << "agent " << id;
+  }
 }
 
 TEST(FiveAgentFlight, LocalModeInWindCompoundsFollowersGlobalDeviation) {
@@ -82,6 +117,7 @@ TEST(FiveAgentFlight, LocalModeInWindCompoundsFollowersGlobalDeviation) {
   // The paper's plan breaks global deviation here; config/missions/paper_local_wind.yaml
   // is the designed plan for the same poses that holds it (test_e2e_designed).
   EXPECT_FALSE(j["monitor"]["constraints"]["global_deviation"]["held"].get<bool>());
+  continuum::test::expect_as_recorded(j, "five_agent_local_wind");
   double leaders_max = 0;
   for (const char* l : {"1", "2", "3"})
     leaders_max = std::max(leaders_max, j["agents"][l]["global_deviation"]["max"].get<double>());

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "recorded.hpp"
 #include "run.hpp"
 
 using continuum::test::bin;
@@ -30,8 +31,10 @@ json launch(const std::vector<std::string>& extra = {}) {
 
 /// Wall-clock figures differ from run to run by nature; everything else must not.
 json deterministic_part(json j) {
-  // startup: the launcher's wall-clock times until the team had matched.
-  for (const char* k : {"wall_time_s", "real_time_factor", "domain", "processes", "startup"})
+  // startup, resources: the launcher's wall-clock times until the team had
+  // matched, and the CPU time and memory each process used.
+  for (const char* k :
+       {"wall_time_s", "real_time_factor", "domain", "processes", "startup", "resources"})
     j.erase(k);
   if (j.contains("sim")) {
     j["sim"].erase("wall_time_s");
@@ -55,6 +58,7 @@ TEST(SingleVehicleFlight, CompletesOverDdsAndRepeatsBitForBit) {
   EXPECT_GT(a["real_time_factor"].get<double>(), 0.0);
   const json b = launch();
   EXPECT_EQ(deterministic_part(a).dump(), deterministic_part(b).dump());
+  continuum::test::expect_as_recorded(a, "single_square");
 }
 
 TEST(SingleVehicleFlight, DifferentSeedGivesDifferentFlight) {

@@ -562,6 +562,28 @@ nlohmann::json read_json_file(const std::string& path, std::string* error) {
   }
 }
 
+nlohmann::json usage_json(const std::vector<std::pair<std::string, Usage>>& usage) {
+  std::map<std::string, std::vector<Usage>> by_kind;
+  for (const auto& [name, u] : usage) by_kind[name.substr(0, name.find(' '))].push_back(u);
+  nlohmann::json j = nlohmann::json::object();
+  for (auto& [kind, v] : by_kind) {
+    double total = 0.0, busiest = 0.0;
+    std::vector<long> rss;
+    for (const Usage& u : v) {
+      total += u.cpu_s();
+      busiest = std::max(busiest, u.cpu_s());
+      rss.push_back(u.max_rss_kb);
+    }
+    std::sort(rss.begin(), rss.end());
+    j[kind] = {{"count", v.size()},
+               {"cpu_s_total", total},
+               {"cpu_s_max", busiest},
+               {"max_rss_kb_max", rss.back()},
+               {"max_rss_kb_median", rss[rss.size() / 2]}};
+  }
+  return j;
+}
+
 nlohmann::json result_json(const RunResult& r) {
   auto from_sim = [&](const char* key) -> nlohmann::json {
     if (r.sim.is_object() && r.sim.contains(key)) return r.sim[key];
@@ -579,6 +601,7 @@ nlohmann::json result_json(const RunResult& r) {
   nlohmann::json procs = nlohmann::json::object();
   for (const auto& [name, how] : r.processes) procs[name] = how;
   j["processes"] = procs;
+  j["resources"] = usage_json(r.usage);
   j["outcome"] = r.outcome;
   j["exit_status"] = r.exit_status;
   j["startup"] = r.startup;

@@ -213,7 +213,12 @@ struct RunResult {
   nlohmann::json monitor;  ///< null when the monitor wrote no summary
   nlohmann::json startup;  ///< StartupProgress::json(); null if the team was never waited for
   std::vector<std::pair<std::string, std::string>> processes;  ///< name -> how it ended
+  std::vector<std::pair<std::string, Usage>> usage;            ///< name -> what it used
 };
+/// Per process kind ("agent", "sim", "monitor", "discovery": a name's first
+/// word): count, CPU seconds (total, and of the busiest process) and peak RSS
+/// (largest and median, kB).
+nlohmann::json usage_json(const std::vector<std::pair<std::string, Usage>>& usage);
 nlohmann::json result_json(const RunResult& r);
 
 }  // namespace continuum::launch

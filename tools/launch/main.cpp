@@ -528,22 +528,30 @@ void Launcher::supervise(Run& r) {
 int Launcher::tear_down(Run& r, const std::string& bin_dir) {
   // Teardown. The sim goes before the agents: it would report an agent that
   // stops answering as a failure.
+  // Our participant goes before the team's: Fast DDS 2.9.1 aborts a process
+  // now and then (PDP.cpp:1140, a remote participant's lease timer firing on
+  // a proxy being removed) when many remote participants leave at once, and
+  // this one has nothing left to do.
+  auto leave_dds = [&r] {
+    r.state_readers.clear();
+    r.writer.reset();
+    r.participant.reset();
+  };
   if (interrupted_) {
     say("interrupted; stopping every process (SIGINT)");
+    leave_dds();
     std::vector<cl::Child*> all;
     for (auto& c : team_.children()) all.push_back(c.get());
     stop(all, SIGINT);
   } else {
     stop(r.monitor, SIGTERM);  // a monitor still running writes the summary so far
+    leave_dds();
     stop(r.sim, SIGTERM);
     stop(r.agents, SIGTERM);
     // Last, so nobody loses discovery while stopping; SIGTERM would kill it
     // without its own shutdown (exit 143), SIGINT ends it with 0.
     stop(r.discovery, SIGINT);
   }
-  r.state_readers.clear();
-  r.writer.reset();
-  r.participant.reset();
 
   std::string err;
   r.result.sim = cl::read_json_file(r.files.sim_stats, &err);
@@ -580,8 +588,10 @@ int Launcher::tear_down(Run& r, const std::string& bin_dir) {
   const int code = cl::exit_status(end);
   r.result.outcome = cl::to_string(r.outcome);
 
-  for (auto& c : team_.children())
+  for (auto& c : team_.children()) {
     r.result.processes.emplace_back(c->name(), c->status().describe());
+    r.result.usage.emplace_back(c->name(), c->usage());
+  }
   r.result.exit_status = code;
   if (opt_.json) {
     std::cout << cl::result_json(r.result).dump(2) << std::endl;

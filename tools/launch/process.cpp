@@ -4,6 +4,7 @@
 #include <poll.h>
 #include <sys/file.h>
 #include <sys/prctl.h>
+#include <sys/resource.h>
 #include <sys/signalfd.h>
 #include <sys/stat.h>
 #include <sys/syscall.h>
@@ -21,6 +22,16 @@
 namespace continuum::launch {
 
 namespace {
+
+Usage usage_from(const struct rusage& ru) {
+  Usage u;
+  u.user_s =
+      static_cast<double>(ru.ru_utime.tv_sec) + 1e-6 * static_cast<double>(ru.ru_utime.tv_usec);
+  u.system_s =
+      static_cast<double>(ru.ru_stime.tv_sec) + 1e-6 * static_cast<double>(ru.ru_stime.tv_usec);
+  u.max_rss_kb = ru.ru_maxrss;  // kilobytes on Linux
+  return u;
+}
 
 std::string errno_text(int e) { return std::strerror(e); }
 
@@ -90,6 +101,7 @@ Child::Child(Child&& o) noexcept
     : name_(std::move(o.name_)),
       pid_(std::exchange(o.pid_, -1)),
       status_(std::exchange(o.status_, ExitStatus::exited(-1))),
+      usage_(o.usage_),
       pidfd_(std::move(o.pidfd_)),
       out_(std::move(o.out_)),
       err_(std::move(o.err_)) {}
@@ -100,6 +112,7 @@ Child& Child::operator=(Child&& o) noexcept {
     name_ = std::move(o.name_);
     pid_ = std::exchange(o.pid_, -1);
     status_ = std::exchange(o.status_, ExitStatus::exited(-1));
+    usage_ = o.usage_;
     pidfd_ = std::move(o.pidfd_);
     out_ = std::move(o.out_);
     err_ = std::move(o.err_);
@@ -113,11 +126,13 @@ void Child::kill_and_reap() {
   if (pid_ <= 0 || !status_.running()) return;
   ::kill(pid_, SIGKILL);
   int st = 0;
+  struct rusage ru {};
   pid_t r;
   do {
-    r = ::waitpid(pid_, &st, 0);
+    r = ::wait4(pid_, &st, 0, &ru);
   } while (r < 0 && errno == EINTR);
   status_ = r == pid_ ? ExitStatus::from_wait_status(st) : ExitStatus::exited(-1);
+  if (r == pid_) usage_ = usage_from(ru);
 }
 
 Child Child::spawn(const SpawnOptions& o) {
@@ -210,10 +225,12 @@ Child Child::spawn(const SpawnOptions& o) {
 bool Child::poll() {
   if (pid_ <= 0 || !status_.running()) return false;
   int st = 0;
-  const pid_t r = ::waitpid(pid_, &st, WNOHANG);
+  struct rusage ru {};
+  const pid_t r = ::wait4(pid_, &st, WNOHANG, &ru);
   if (r == 0) return false;
   if (r == pid_) {
     status_ = ExitStatus::from_wait_status(st);
+    usage_ = usage_from(ru);
   } else if (errno == EINTR) {
     return false;
   } else {

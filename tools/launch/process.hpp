@@ -73,6 +73,14 @@ struct ExitStatus {
   std::string describe() const;
 };
 
+/// What an ended child used (wait4's rusage): CPU time and peak resident set.
+struct Usage {
+  double user_s = 0.0;
+  double system_s = 0.0;
+  long max_rss_kb = 0;
+  double cpu_s() const { return user_s + system_s; }
+};
+
 /// Where a child's stdout and stderr go.
 enum class OutputMode {
   kPipe,     ///< captured and printed line by line with the child's prefix
@@ -108,6 +116,8 @@ class Child {
   pid_t pid() const { return pid_; }
   bool running() const { return status_.running(); }
   const ExitStatus& status() const { return status_; }
+  /// Once it has ended and was reaped here; zero before.
+  const Usage& usage() const { return usage_; }
 
   /// Reaps the child if it has ended (never blocks); true when it ended in this call.
   bool poll();
@@ -126,6 +136,7 @@ class Child {
   std::string name_;
   pid_t pid_ = -1;
   ExitStatus status_;
+  Usage usage_;
   Fd pidfd_, out_, err_;
 };
 

@@ -95,6 +95,27 @@ struct GuardParams {
   double margin_m = 0.05;  ///< breach depth (m) tolerated before the failsafe
 };
 
+/// What an agent process exchanges with its vehicle (docs/config.md `vehicle`).
+enum class VehicleInterface {
+  /// The paper's vehicle: the whole flight stack runs in the agent process and
+  /// closes the 400 Hz attitude and motor loop with the simulator over DDS.
+  kMotors,
+  /// A companion computer and its autopilot: the agent sends trajectory
+  /// setpoints at the state rate and receives odometry; the autopilot (the same
+  /// estimator, controllers and mixer) runs beside the physics in the simulator.
+  kSetpoint,
+};
+
+/// The `vehicle` section.
+struct VehicleInterfaceParams {
+  VehicleInterface interface = VehicleInterface::kMotors;  ///< key interface: motors | setpoint
+  /// key setpoint_timeout (s, simulated): the autopilot that has had no
+  /// setpoint for this long holds its position (PX4's offboard loss, COM_OF_LOSS_T)...
+  double setpoint_timeout_s = 0.5;
+  /// key setpoint_loss_hold (s, simulated): ...for this long, then lands.
+  double setpoint_loss_hold_s = 1.0;
+};
+
 struct TeamConfig {
   std::string file;
   TeamSpec team;
@@ -107,7 +128,8 @@ struct TeamConfig {
   /// The `obstacles` section: what the bounding simplex and every vehicle must
   /// never touch (`continuum-plan check`, the monitor).
   std::vector<Obstacle> obstacles;
-  GuardParams guard;  ///< the `guard` section
+  GuardParams guard;               ///< the `guard` section
+  VehicleInterfaceParams vehicle;  ///< the `vehicle` section
   /// Hash of the canonical (post-override) configuration; teammates compare it.
   std::uint64_t fingerprint = 0;
 
@@ -123,7 +145,8 @@ struct TeamConfig {
   bool single_vehicle() const;
 };
 
-const char* to_string(Protection p);  ///< "encrypt" / "sign"
+const char* to_string(Protection p);        ///< "encrypt" / "sign"
+const char* to_string(VehicleInterface v);  ///< "motors" / "setpoint"
 
 /// Loads, applies `--set` overrides, validates. Throws yaml::ConfigError.
 TeamConfig load_team_config(const std::string& file,

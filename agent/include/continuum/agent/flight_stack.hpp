@@ -1,18 +1,20 @@
 // The onboard flight stack of one quadrotor (Romano et al., Sec. IV, an
 // ArduPilot-like vehicle): estimation, mode machine, guidance, the cascaded
 // controller and motor mixing. DDS-free: the node feeds it messages and ticks.
+// The mode machine and guidance decide a VehicleSetpoint; the Autopilot
+// (estimator, controllers, mixer) flies it. With vehicle.interface = motors
+// both halves run here at the control rate (update(t, imu)); with setpoint
+// only the first does, at the state rate on the vehicle's odometry
+// (update(t, odometry)), and the simulator's autopilot flies the setpoint.
 #pragma once
 
 #include <cstdint>
 #include <memory>
 #include <optional>
 
-#include "continuum/agent/attitude_controller.hpp"
-#include "continuum/agent/estimator.hpp"
+#include "continuum/agent/autopilot.hpp"
 #include "continuum/agent/guidance.hpp"
-#include "continuum/agent/mixer.hpp"
 #include "continuum/agent/mode_machine.hpp"
-#include "continuum/agent/position_controller.hpp"
 #include "continuum/config.hpp"
 #include "continuum/trajectory.hpp"
 
@@ -64,8 +66,11 @@ class FlightStack {
   void abort_plan();
   static constexpr double kAbortHold_s = 1.0;
 
-  /// One control tick at time t_s; imu is this tick's sample.
+  /// Motors interface: one control tick at time t_s; imu is this tick's sample.
   MotorCommand update(double t_s, const ImuSample& imu);
+  /// Setpoint interface: one state period at time t_s on the autopilot's
+  /// odometry of that time; the setpoint for the vehicle's autopilot.
+  VehicleSetpoint update(double t_s, const Odometry& odometry);
 
   const AgentStatus& status() const { return status_; }
   bool mission_complete() const;  ///< landed after flying the plan to its end (or aborting it)
@@ -73,11 +78,17 @@ class FlightStack {
   int id() const { return guidance_.id(); }
   FlightMode mode() const { return modes_.mode(); }
   const MissionGuidance& guidance() const { return guidance_; }
-  const Estimator& estimator() const { return *estimator_; }
-  const PositionController& position_controller() const { return pos_; }
-  const AttitudeController& attitude_controller() const { return att_; }
+  /// The onboard autopilot (motors interface; unused with setpoint).
+  const Autopilot& autopilot() const { return autopilot_; }
+  const Estimator& estimator() const { return autopilot_.estimator(); }
+  const PositionController& position_controller() const { return autopilot_.position_controller(); }
+  const AttitudeController& attitude_controller() const { return autopilot_.attitude_controller(); }
 
  private:
+  double step_dt(double t_s);
+  /// The mode machine and guidance at t_s on the estimate `est` whose newest
+  /// fix is mocap_age_s old: what the vehicle is to fly; fills status_.
+  VehicleSetpoint decide(double t_s, double dt_s, const StateEstimate& est, double mocap_age_s);
   void enter_mode(FlightMode m, double t_s, const StateEstimate& est);
   void start_takeoff(double t_s, const StateEstimate& est);
   PositionSetpoint mission_setpoint(double t_s, bool* fallback, Vec3* global);
@@ -85,19 +96,16 @@ class FlightStack {
 
   ControlParams cp_;
   double mocap_loss_land_s_;  ///< faults.mocap_loss_land
-  VehicleParams vehicle_;
   double altitude_m_;
   double nominal_dt_s_;
   MissionGuidance guidance_;
   std::optional<NeighborTable> neighbors_;  // local-mode followers only
-  std::unique_ptr<Estimator> estimator_;
-  PositionController pos_;
-  AttitudeController att_;
-  Mixer mixer_;
+  Autopilot autopilot_;
+  LandDetector land_;
   ModeMachine modes_;
 
-  AttitudeEstimate attitude_;
   std::optional<double> last_t_s_;
+  double mocap_age_s_ = 0.0;  ///< of the estimate decide() is judging
   std::optional<double> t0_s_;
   FlightMode entered_ = FlightMode::kIdle;  // mode whose entry actions have run
 
@@ -106,10 +114,8 @@ class FlightStack {
   double takeoff_t0_s_ = 0.0;
   Vec3 hold_point_ = Vec3::Zero();
   Vec3 land_xy_ = Vec3::Zero();
-  double still_s_ = 0.0;
   bool plan_finished_ = false;
-  bool flew_plan_ = false;  // plan_finished_ held when the vehicle touched down
-  bool last_saturated_ = false;
+  bool flew_plan_ = false;            // plan_finished_ held when the vehicle touched down
   std::optional<double> abort_at_s_;  ///< time abort_plan() took effect
   std::optional<double> frozen_tau_s_;
 

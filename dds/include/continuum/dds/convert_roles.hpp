@@ -22,6 +22,14 @@ void to_msg(const sim::VehicleTruth& t, msg::VehicleTruth& out);
 /// (id, tick, fingerprint, fault counters).
 void to_msg(const agent::AgentStatus& s, msg::AgentState& out);
 
+/// The setpoint interface. Times in the PX4-shaped messages are microseconds;
+/// a NaN setpoint component travels as NaN.
+void to_msg(std::uint64_t tick, double time_s, const agent::Odometry& o,
+            std::uint64_t mocap_lost_total, msg::VehicleFrame& out);
+agent::Odometry odometry_from_msg(const msg::VehicleFrame& m);
+msg::SetpointCommand to_msg(std::uint64_t tick, const agent::VehicleSetpoint& sp);
+agent::VehicleSetpoint setpoint_from_msg(const msg::SetpointCommand& m);
+
 /// topic_id: the agent whose topic carried the sample.
 monitor::StateFrame state_frame_from_msg(const msg::AgentState& m, int topic_id);
 monitor::TruthFrame truth_frame_from_msg(const msg::GroundTruth& m);

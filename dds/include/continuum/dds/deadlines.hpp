@@ -20,4 +20,12 @@ inline double control_deadline_s(const TeamConfig& cfg, TimeMode mode) {
   return mode == TimeMode::kRealtime ? deadline_s(cfg.faults, cfg.sim.control_rate_hz) : 0.0;
 }
 
+/// DEADLINE (s) of the exchange between an agent and its vehicle: the motors
+/// interface's sensor frames and commands (control_deadline_s), or the setpoint
+/// interface's odometry and setpoints at the state rate, in real time only.
+inline double vehicle_link_deadline_s(const TeamConfig& cfg, TimeMode mode) {
+  if (cfg.vehicle.interface == VehicleInterface::kMotors) return control_deadline_s(cfg, mode);
+  return mode == TimeMode::kRealtime ? state_deadline_s(cfg) : 0.0;
+}
+
 }  // namespace continuum::dds

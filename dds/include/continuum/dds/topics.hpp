@@ -13,6 +13,13 @@ inline std::string sensors(int id) {
 inline std::string command(int id) {
   return "continuum/agent/" + std::to_string(id) + "/motor_command";
 }
+/// The setpoint interface's pair (vehicle.interface = setpoint).
+inline std::string odometry(int id) {
+  return "continuum/sim/vehicle/" + std::to_string(id) + "/odometry";
+}
+inline std::string setpoint(int id) {
+  return "continuum/agent/" + std::to_string(id) + "/setpoint";
+}
 inline std::string state(int id) { return "continuum/agent/" + std::to_string(id) + "/state"; }
 /// Liveliness tokens (continuum/dds/alive.hpp): one per process.
 inline std::string alive(int id) { return "continuum/agent/" + std::to_string(id) + "/alive"; }
