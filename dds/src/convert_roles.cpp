@@ -162,6 +162,7 @@ monitor::TruthFrame truth_frame_from_msg(const msg::GroundTruth& m) {
   for (const auto& v : m.vehicles()) {
     f.positions_m[v.id()] = from_msg(v.position_m());
     if (v.crashed()) f.crashed.insert(v.id());
+    if (v.on_ground() || v.crashed() || v.motors_stopped()) f.down.insert(v.id());
   }
   return f;
 }

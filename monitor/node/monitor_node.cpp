@@ -90,8 +90,14 @@ std::vector<int> MonitorNode::take_lost() {
   std::vector<int> out;
   std::lock_guard<std::mutex> lock(mutex_);
   const auto now = std::chrono::steady_clock::now();
+  double newest = -1.0;
+  for (const auto& [index, stamp] : last_stamp_) newest = std::max(newest, stamp);
   for (auto it = tokens_.begin(); it != tokens_.end();) {
-    if (!it->second.dead(wall_s(now))) {
+    const auto stamp = last_stamp_.find(it->first);
+    const double lag = newest - (stamp == last_stamp_.end() ? 0.0 : stamp->second);
+    // Dead by its token, but still keeping pace with the team: late
+    // assertions of a loaded process; asked again on the next turn.
+    if (!it->second.dead(wall_s(now)) || !token_loss_stands(limits_, lag)) {
       ++it;
       continue;
     }
@@ -102,8 +108,6 @@ std::vector<int> MonitorNode::take_lost() {
   // Silence while the team goes on: in lockstep nothing moves unless every
   // live vehicle answers, so an agent silent while its teammates' states move
   // on is gone (the simulator has cut its motors).
-  double newest = -1.0;
-  for (const auto& [index, stamp] : last_stamp_) newest = std::max(newest, stamp);
   for (const auto& [index, at] : last_state_)
     if (silent_while_team_goes_on(limits_, std::chrono::duration<double>(now - at).count(),
                                   newest - last_stamp_[index]) &&

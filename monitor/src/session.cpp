@@ -95,6 +95,10 @@ void Session::on_state_deadline(int id, std::uint64_t n) {
 }
 
 void Session::on_truth(const TruthFrame& f) {
+  if (!last_truth_tick_ || f.tick >= *last_truth_tick_) {
+    last_truth_tick_ = f.tick;
+    down_ = f.down;
+  }
   if (std::isfinite(f.time_s)) clock_s_ = std::max(clock_s_.value_or(f.time_s), f.time_s);
   assembler_.add_truth(f);
 }
@@ -134,7 +138,11 @@ void Session::process() {
   if (!flight_ended_) {
     bool all = true;
     for (const auto& [id, a] : live_)
-      all = all && ((a.seen && a.mission_complete) || lost_at_.count(id));
+      // A lost agent's vehicle may still be in the air, landed by its own
+      // autopilot (the setpoint interface): the flight ends once it is down,
+      // as far as ground truth tells.
+      all = all && ((a.seen && a.mission_complete) ||
+                    (lost_at_.count(id) && (!last_truth_tick_ || down_.count(id))));
     all = all && lost_at_.size() < live_.size();
     flight_ended_ = all;
   }

@@ -223,4 +223,14 @@ TEST(MonitorRule, SilentForTheWaitWhileTheTeamWentOnASecond) {
   EXPECT_TRUE(continuum::silent_while_team_goes_on(l, 2.01, 1.01));
 }
 
+// "Liveliness lost" under load: the monitor takes a dead token for a dead
+// agent only once the team has gone on without it.
+TEST(MonitorRule, ALostTokenStandsOnlyOnceTheTeamWentOnASecond) {
+  const HealthLimits l = limits(TimeMode::kLockstep);
+  EXPECT_FALSE(continuum::token_loss_stands(l, 0.0));         // its states keep pace
+  EXPECT_FALSE(continuum::token_loss_stands(l, 1.0 / 60.0));  // one state period behind
+  EXPECT_FALSE(continuum::token_loss_stands(l, 1.0));
+  EXPECT_TRUE(continuum::token_loss_stands(l, 1.01));
+}
+
 }  // namespace

@@ -155,6 +155,72 @@ TEST(TeamFaults, LeaderKilledTheTeamHoldsItsFormationAndLands) {
   EXPECT_LT(last - first, 0.05);  // together, to a few state periods
 }
 
+// The setpoint interface, follower 5 killed (local mode): the simulator stops
+// waiting for it, but its vehicle does not fall: its autopilot, without
+// setpoints, holds where it is for vehicle.setpoint_loss_hold and lands; the
+// flight ends once it has disarmed. Follower 4 falls back as with motors.
+TEST(TeamFaults, SetpointInterfaceAgentKilledItsAutopilotHoldsAndLands) {
+  ft::LiveRun l(
+      launch({"--set", "team.follower_mode=local", "--set", "vehicle.interface=setpoint"}));
+  wait_airborne(l);
+  const auto pid = l.child({"--id", "5"});
+  ASSERT_TRUE(pid) << l.err();
+  ASSERT_EQ(::kill(*pid, SIGKILL), 0);
+  ASSERT_TRUE(l.wait_line("continuum-sim: agent 5 lost", 10.0)) << l.err();
+  const int status = l.finish(300.0);
+  EXPECT_EQ(status, 4) << l.err();
+  EXPECT_NE(l.err().find("its autopilot holds after"), std::string::npos) << l.err();
+  const json j = parse(l.out(), l.err());
+  EXPECT_EQ(j["processes"]["agent 5"], "killed by SIGKILL");
+  for (const char* p : {"agent 1", "agent 2", "agent 3", "agent 4", "sim"})
+    EXPECT_EQ(j["processes"][p], "exited with status 0") << p << "\n" << l.err();
+  const json& sim = j["sim"];
+  ASSERT_TRUE(sim["lost_agents"].contains("5")) << sim.dump(2);
+  EXPECT_EQ(sim["lost_agents"].size(), 1u) << sim.dump(2);
+  EXPECT_EQ(sim["crashes"], json::array()) << sim.dump(2);  // it landed, it did not fall
+  EXPECT_EQ(sim["contacts"], 0) << sim.dump(2);
+  EXPECT_TRUE(sim["flight_done"].get<bool>()) << sim.dump(2);
+  const json& mon = j["monitor"];
+  EXPECT_TRUE(mon["lost_agents"].contains("5")) << mon.dump(2);
+  EXPECT_FALSE(mon["agents"]["5"]["crashed"].get<bool>()) << mon["agents"].dump(2);
+  const json& f4 = mon["faults"]["agents"]["4"];
+  ASSERT_FALSE(f4["first_fallback_s"].is_null()) << mon["faults"].dump(2);
+  const double fallback =
+      f4["first_fallback_s"].get<double>() - sim["lost_agents"]["5"].get<double>();
+  std::printf(
+      "setpoint interface: agent 5 lost at t = %.4f s (sim), its vehicle landed by its "
+      "autopilot; follower 4 in fallback %.4f s later\n",
+      sim["lost_agents"]["5"].get<double>(), fallback);
+  EXPECT_LT(fallback, 0.25 + 0.05);
+}
+
+// The setpoint interface, a leader killed: the others hold the formation and
+// land together, as with motors; the leader's own autopilot lands its vehicle.
+TEST(TeamFaults, SetpointInterfaceLeaderKilledTheTeamHoldsAndLands) {
+  ft::LiveRun l(launch({"--set", "vehicle.interface=setpoint"}));
+  wait_airborne(l);
+  const auto pid = l.child({"--id", "1"});
+  ASSERT_TRUE(pid) << l.err();
+  ASSERT_EQ(::kill(*pid, SIGKILL), 0);
+  const int status = l.finish(300.0);
+  EXPECT_EQ(status, 4) << l.err();
+  for (int id = 2; id <= 5; ++id)
+    EXPECT_NE(l.err().find("continuum-agent " + std::to_string(id) + ": leader 1 lost"),
+              std::string::npos)
+        << id << "\n"
+        << l.err();
+  const json j = parse(l.out(), l.err());
+  const json& sim = j["sim"];
+  ASSERT_TRUE(sim["lost_agents"].contains("1")) << sim.dump(2);
+  EXPECT_EQ(sim["crashes"], json::array()) << sim.dump(2);
+  EXPECT_EQ(sim["contacts"], 0) << sim.dump(2);
+  EXPECT_TRUE(sim["flight_done"].get<bool>()) << sim.dump(2);
+  const json& mon = j["monitor"];
+  EXPECT_EQ(mon["lost_leaders"], json::array({1})) << mon.dump(2);
+  for (int id = 2; id <= 5; ++id)
+    EXPECT_EQ(mon["agents"][std::to_string(id)]["last_mode"], "landed") << id;
+}
+
 TEST(TeamFaults, SimulatorKilledAgentsFailsafeAndExitLauncherNonZero) {
   ft::LiveRun l(launch({}));
   wait_airborne(l);

@@ -86,6 +86,9 @@ struct Flight {
   std::function<void(Session&, std::uint64_t tick, double t)> inject;
   /// Whether agent id publishes at time t (default: always); the truth goes on.
   std::function<bool(int id, double t)> sends = [](int, double) { return true; };
+  /// Whether vehicle id is down (on the ground, crashed, motors stopped) at
+  /// time t, in the ground truth (default: never; the synthetic team hovers).
+  std::function<bool(int id, double t)> down = [](int, double) { return false; };
 };
 
 // 60 Hz states (every 7th 400 Hz tick, close enough for a synthetic flight):
@@ -122,6 +125,7 @@ inline std::size_t fly(Session& s, const Flight& f) {
       st.config_fingerprint = f.fingerprint;
       if (f.sends(id, t)) s.on_state(st);
       truth.positions_m[id] = r;
+      if (f.down(id, t)) truth.down.insert(id);
     }
     if (f.truth) s.on_truth(truth);
     s.process();

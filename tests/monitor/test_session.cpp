@@ -183,6 +183,8 @@ TEST(Session, AnAgentWhoseStatesStopIsLostAndTheFlightEnds) {
   f.inject = [&](cm::Session& session, std::uint64_t, double t) {
     if (t >= 3.0) session.on_agent_lost(victim);
   };
+  // The simulator stopped its motors (the motors interface).
+  f.down = [&](int id, double t) { return id == victim && t >= 3.0; };
   fly(s, f);
   EXPECT_TRUE(s.flight_ended());
   const auto v = s.finish(false, false);
@@ -195,6 +197,27 @@ TEST(Session, AnAgentWhoseStatesStopIsLostAndTheFlightEnds) {
   // Judged all along (every sample of the 3 s mission phase at 400/7 Hz),
   // from its loss on without its states.
   EXPECT_EQ(j["samples"].get<int>(), 171);
+}
+
+// The setpoint interface: a lost agent's vehicle is landed by its own
+// autopilot, so the flight ends only once ground truth has it down.
+TEST(Session, TheFlightEndsOnlyOnceALostAgentsVehicleIsDown) {
+  const auto cfg = cm::testing::team_config();
+  cm::Session s(cfg, {});
+  Flight f;
+  const int victim = s.evaluator().ids().back();
+  f.end_s = 8.0;
+  f.sends = [&](int id, double t) { return id != victim || t < 2.0; };
+  f.down = [&](int id, double t) { return id == victim && t >= 7.0; };
+  bool ended_early = false;
+  f.inject = [&](cm::Session& session, std::uint64_t, double t) {
+    if (t >= 3.0) session.on_agent_lost(victim);
+    // The others are complete from 4.5 s (0.5 s after the plan's end).
+    if (t < 7.0) ended_early = ended_early || session.flight_ended();
+  };
+  fly(s, f);
+  EXPECT_FALSE(ended_early);
+  EXPECT_TRUE(s.flight_ended());
 }
 
 // The node reports missed state DEADLINEs; the session counts those of an

@@ -171,4 +171,13 @@ constexpr bool silent_while_team_goes_on(const HealthLimits& l, double wall_sile
   return wall_silent_s > l.monitor_silent_s && sim_lag_s > l.monitor_lag_s;
 }
 
+/// The monitor's token rule: a liveliness token taken for dead (TokenHealth)
+/// stands only once the team's newest state is monitor_lag_s (simulated) past
+/// the agent's own newest. Under load a live process's assertions come late
+/// while its states keep pace with the team's (in lockstep nothing moves
+/// without it); a dead process falls behind as the team goes on without it.
+constexpr bool token_loss_stands(const HealthLimits& l, double sim_lag_s) {
+  return sim_lag_s > l.monitor_lag_s;
+}
+
 }  // namespace continuum

@@ -45,6 +45,8 @@ struct TruthFrame {
   std::map<int, Vec3> positions_m;
   std::uint32_t contacts = 0;
   std::set<int> crashed;
+  /// Vehicles not flying: on the ground, crashed, or with their motors stopped.
+  std::set<int> down;
 };
 
 /// Where r_i comes from.

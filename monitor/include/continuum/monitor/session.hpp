@@ -113,7 +113,9 @@ class Session {
   std::set<int> team_ids_;
   RejectCounts rejected_;
   std::optional<double> clock_s_;
-  std::map<int, double> lost_at_;  ///< agent -> the monitor's clock when it was lost
+  std::map<int, double> lost_at_;                 ///< agent -> the monitor's clock when it was lost
+  std::optional<std::uint64_t> last_truth_tick_;  ///< of the newest ground truth
+  std::set<int> down_;                            ///< its vehicles not flying
   /// Per agent, from its states: what the faults did (summary "faults").
   struct AgentFaults {
     std::uint64_t fallback_states = 0;       ///< states with using_fallback
