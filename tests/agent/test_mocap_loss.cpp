@@ -8,6 +8,7 @@
 #include "closed_loop.hpp"
 
 using namespace continuum;
+using agent::Estimator;
 using agent::eval::ClosedLoop;
 
 namespace {
@@ -19,9 +20,14 @@ TeamConfig square() {
   return cfg;
 }
 
-TEST(MocapLoss, ShortGapIsBridgedLongLossLandsInPlace) {
-  const TeamConfig cfg = square();
+void short_gap_is_bridged_long_loss_lands_in_place(VehicleInterface interface) {
+  TeamConfig cfg = square();
+  cfg.vehicle.interface = interface;
   ClosedLoop cl(cfg);
+  // The estimator that flies the vehicle: the agent's own, or its autopilot's
+  // in the simulator (setpoint interface).
+  const Estimator& estimator =
+      cl.autopilots() ? cl.autopilots()->at(1).estimator() : cl.stack(1).estimator();
   agent::FlightStack& s = cl.stack(1);
   // Take-off climbs for 5.6 s. Fixes delivered in [8.0, 8.3) s are lost
   // (0.3 s, under the 0.5 s limit); from 10.0 s on every fix is lost.
@@ -36,7 +42,7 @@ TEST(MocapLoss, ShortGapIsBridgedLongLossLandsInPlace) {
   cl.run_until(
       40.0, [&] { return s.mode() == FlightMode::kLanded; },
       [&] {
-        if (cl.time_s() < kLossFrom) last_fix_stamp = s.estimator().last_mocap_stamp_s();
+        if (cl.time_s() < kLossFrom) last_fix_stamp = estimator.last_mocap_stamp_s();
         if (failsafe_at < 0 && s.mode() == FlightMode::kFailsafe) {
           failsafe_at = cl.time_s();
           at_failsafe = cl.world().truth(1).position_m;
@@ -54,7 +60,10 @@ TEST(MocapLoss, ShortGapIsBridgedLongLossLandsInPlace) {
   std::printf("mocap loss: failsafe %.4f s after the last fix's stamp (limit %.3f s)\n", reaction,
               cfg.faults.mocap_loss_land_s);
   EXPECT_GT(reaction, cfg.faults.mocap_loss_land_s);
-  EXPECT_LT(reaction, cfg.faults.mocap_loss_land_s + 4.0 / cfg.sim.control_rate_hz);
+  // The flight stack decides every control tick (motors) or state period (setpoint).
+  const double period_s = interface == VehicleInterface::kMotors ? 1.0 / cfg.sim.control_rate_hz
+                                                                 : 1.0 / cfg.sim.mocap.rate_hz;
+  EXPECT_LT(reaction, cfg.faults.mocap_loss_land_s + 4.0 * period_s);
   EXPECT_EQ(s.mode(), FlightMode::kLanded);
   const auto& tr = cl.world().truth(1);
   EXPECT_FALSE(tr.crashed);
@@ -66,6 +75,17 @@ TEST(MocapLoss, ShortGapIsBridgedLongLossLandsInPlace) {
               cl.time_s());
   EXPECT_LT(drift, 1.0);
   EXPECT_FALSE(s.mission_complete());  // it did not fly its plan
+}
+
+TEST(MocapLoss, ShortGapIsBridgedLongLossLandsInPlace) {
+  short_gap_is_bridged_long_loss_lands_in_place(VehicleInterface::kMotors);
+}
+
+// The same rule on the autopilot's odometry: the companion sees the newest
+// fix's stamp in every VehicleFrame and commands the failsafe descent, which
+// the autopilot flies open loop without a fix.
+TEST(MocapLoss, SetpointInterfaceShortGapIsBridgedLongLossLandsInPlace) {
+  short_gap_is_bridged_long_loss_lands_in_place(VehicleInterface::kSetpoint);
 }
 
 TEST(MocapLoss, LimitComesFromTheConfig) {

@@ -221,8 +221,10 @@ TEST(TeamFaults, SetpointInterfaceLeaderKilledTheTeamHoldsAndLands) {
     EXPECT_EQ(mon["agents"][std::to_string(id)]["last_mode"], "landed") << id;
 }
 
-TEST(TeamFaults, SimulatorKilledAgentsFailsafeAndExitLauncherNonZero) {
-  ft::LiveRun l(launch({}));
+namespace {
+
+void simulator_killed_agents_failsafe_and_exit(const std::vector<std::string>& extra) {
+  ft::LiveRun l(launch(extra));
   wait_airborne(l);
   const auto pid = l.child({"--stats-file"});  // only the sim gets one from the launcher
   ASSERT_TRUE(pid) << l.err();
@@ -245,6 +247,18 @@ TEST(TeamFaults, SimulatorKilledAgentsFailsafeAndExitLauncherNonZero) {
   const json j = parse(l.out(), l.err());
   for (int id = 1; id <= 5; ++id)
     EXPECT_EQ(j["processes"]["agent " + std::to_string(id)], "exited with status 3") << l.err();
+}
+
+}  // namespace
+
+TEST(TeamFaults, SimulatorKilledAgentsFailsafeAndExitLauncherNonZero) {
+  simulator_killed_agents_failsafe_and_exit({});
+}
+
+// With the setpoint interface the vehicles die with the simulator; the agents
+// notice the odometry stopped the same way and exit 3.
+TEST(TeamFaults, SetpointInterfaceSimulatorKilledAgentsExitLauncherNonZero) {
+  simulator_killed_agents_failsafe_and_exit({"--set", "vehicle.interface=setpoint"});
 }
 
 // After the kills above (shared-memory files of dead processes left behind),
