@@ -206,8 +206,11 @@ fdds::DataWriterQos writer_qos(const Participant& p, Qos qos, const Watch& watch
   apply_watch(q, watch);
   q.reliability().max_blocking_time = eprosima::fastrtps::Duration_t(1, 0);
   q.publish_mode().kind = fdds::SYNCHRONOUS_PUBLISH_MODE;
-  // Fast heartbeats so a lost packet is repaired in about a tick, not in 3 s.
-  q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 10'000'000);
+  // A lost packet is repaired within 100 ms (not Fast DDS's 3 s), inside the
+  // 250 ms state deadline; faster periodic heartbeats cost every reader of
+  // every state, and with 20 agents at 10 ms they were a third of the agents'
+  // CPU (docs/architecture.md).
+  q.reliable_writer_qos().times.heartbeatPeriod = eprosima::fastrtps::Duration_t(0, 100'000'000);
   return q;
 }
 
