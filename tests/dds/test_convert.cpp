@@ -2,6 +2,8 @@
 // field by field, and what does not fit a message is cut, not overrun.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "continuum/dds/convert_roles.hpp"
 
 namespace continuum::dds {
@@ -94,6 +96,79 @@ TEST(Convert, MissionCommandKeepsItsTimes) {
   EXPECT_DOUBLE_EQ(f.mission_start_time_s, 8.5);
   EXPECT_TRUE(f.land_now);
   EXPECT_EQ(f.config_fingerprint, 0xabcdefull);
+}
+
+}  // namespace
+}  // namespace continuum::dds
+
+namespace continuum::dds {
+namespace {
+
+// The setpoint interface's pair: a NaN component ("not controlled") and the
+// arming flag survive the PX4-shaped message; times go out in microseconds.
+TEST(Convert, SetpointKeepsItsUncontrolledAxesAndArming) {
+  agent::VehicleSetpoint sp;
+  sp.stamp_s = 12.345678;
+  sp.armed = true;
+  sp.position_m = Vec3(1.0, -2.0, agent::kNaN);
+  sp.velocity_m_s = Vec3(0.0, 0.0, -0.3);
+  sp.acceleration_m_s2 = Vec3(0.1, 0.2, 0.3);
+  sp.yaw_rad = 0.5;
+  msg::SetpointCommand m = to_msg(42, sp);
+  EXPECT_EQ(m.tick(), 42u);
+  EXPECT_EQ(m.setpoint().timestamp(), 12345678u);
+  EXPECT_TRUE(std::isnan(m.setpoint().jerk()[0]));
+  EXPECT_TRUE(std::isnan(m.setpoint().yawspeed()));
+  const agent::VehicleSetpoint back = setpoint_from_msg(m);
+  EXPECT_TRUE(back.armed);
+  EXPECT_NEAR(back.stamp_s, sp.stamp_s, 1e-6);
+  EXPECT_EQ(back.position_m.x(), 1.0);
+  EXPECT_EQ(back.position_m.y(), -2.0);
+  EXPECT_TRUE(std::isnan(back.position_m.z()));
+  EXPECT_EQ(back.velocity_m_s, sp.velocity_m_s);
+  EXPECT_EQ(back.acceleration_m_s2, sp.acceleration_m_s2);
+  EXPECT_EQ(back.yaw_rad, 0.5);
+  sp.armed = false;
+  EXPECT_FALSE(setpoint_from_msg(to_msg(43, sp)).armed);
+}
+
+TEST(Convert, OdometryCarriesTheEstimateAndTheNewestFix) {
+  agent::Odometry o;
+  o.stamp_s = 3.5;
+  o.valid = true;
+  o.position_m = Vec3(1.0, 2.0, 1.5);
+  o.velocity_m_s = Vec3(0.1, -0.2, 0.0);
+  o.attitude = Quat(Eigen::AngleAxisd(0.3, Vec3::UnitZ()));
+  o.rate_rad_s = Vec3(0.01, 0.02, 0.03);
+  o.last_fix_stamp_s = 3.46;
+  o.mocap_gaps = 2;
+  o.armed = true;
+  o.saturated = true;
+  o.failsafe = agent::Autopilot::kHolding;
+  msg::VehicleFrame f;
+  to_msg(1400, 3.5, o, 7, f);
+  EXPECT_EQ(f.tick(), 1400u);
+  EXPECT_EQ(f.odometry().timestamp(), 3500000u);
+  EXPECT_EQ(f.odometry().quality(), 1);
+  EXPECT_EQ(f.mocap_lost_total(), 7u);
+  EXPECT_TRUE(std::isnan(f.odometry().position_variance()[0]));
+  const agent::Odometry back = odometry_from_msg(f);
+  EXPECT_TRUE(back.valid);
+  EXPECT_EQ(back.stamp_s, 3.5);
+  EXPECT_EQ(back.position_m, o.position_m);
+  EXPECT_EQ(back.velocity_m_s, o.velocity_m_s);
+  EXPECT_NEAR(back.attitude.angularDistance(o.attitude), 0.0, 1e-12);
+  EXPECT_EQ(back.rate_rad_s, o.rate_rad_s);
+  EXPECT_EQ(back.last_fix_stamp_s, 3.46);
+  EXPECT_EQ(back.mocap_gaps, 2u);
+  EXPECT_TRUE(back.armed);
+  EXPECT_TRUE(back.saturated);
+  EXPECT_EQ(back.failsafe, agent::Autopilot::kHolding);
+  // No fix yet: invalid, and the stamp says so.
+  agent::Odometry none;
+  to_msg(0, 0.0, none, 0, f);
+  EXPECT_EQ(f.odometry().quality(), 0);
+  EXPECT_TRUE(std::isinf(odometry_from_msg(f).last_fix_stamp_s));
 }
 
 }  // namespace
