@@ -111,8 +111,13 @@ TEST(TeamFaults, AgentKilledItsVehicleFallsANeighbourFallsBackOthersLand) {
 // A leader killed: its vehicle falls; the others notice its states stopped,
 // hold the formation where the plan was and land together; the monitor
 // reports the lost leader.
-TEST(TeamFaults, LeaderKilledTheTeamHoldsItsFormationAndLands) {
-  ft::LiveRun l(launch({}));
+namespace {
+
+// Flies the paper's team with `extra`, kills leader 1 once airborne and
+// checks what every interface does alike: the launcher exits 4 and each other
+// agent says the leader is lost. Fills the launcher's JSON.
+void kill_leader_one(const std::vector<std::string>& extra, json* out) {
+  ft::LiveRun l(launch(extra));
   wait_airborne(l);
   const auto pid = l.child({"--id", "1"});
   ASSERT_TRUE(pid) << l.err();
@@ -125,6 +130,14 @@ TEST(TeamFaults, LeaderKilledTheTeamHoldsItsFormationAndLands) {
         << id << "\n"
         << l.err();
   const json j = parse(l.out(), l.err());
+  *out = j;
+}
+
+}  // namespace
+
+TEST(TeamFaults, LeaderKilledTheTeamHoldsItsFormationAndLands) {
+  json j;
+  kill_leader_one({}, &j);
   const json& sim = j["sim"];
   ASSERT_TRUE(sim["lost_agents"].contains("1")) << sim.dump(2);
   EXPECT_EQ(sim["crashes"], json::array({1})) << sim.dump(2);
@@ -197,19 +210,8 @@ TEST(TeamFaults, SetpointInterfaceAgentKilledItsAutopilotHoldsAndLands) {
 // The setpoint interface, a leader killed: the others hold the formation and
 // land together, as with motors; the leader's own autopilot lands its vehicle.
 TEST(TeamFaults, SetpointInterfaceLeaderKilledTheTeamHoldsAndLands) {
-  ft::LiveRun l(launch({"--set", "vehicle.interface=setpoint"}));
-  wait_airborne(l);
-  const auto pid = l.child({"--id", "1"});
-  ASSERT_TRUE(pid) << l.err();
-  ASSERT_EQ(::kill(*pid, SIGKILL), 0);
-  const int status = l.finish(300.0);
-  EXPECT_EQ(status, 4) << l.err();
-  for (int id = 2; id <= 5; ++id)
-    EXPECT_NE(l.err().find("continuum-agent " + std::to_string(id) + ": leader 1 lost"),
-              std::string::npos)
-        << id << "\n"
-        << l.err();
-  const json j = parse(l.out(), l.err());
+  json j;
+  kill_leader_one({"--set", "vehicle.interface=setpoint"}, &j);
   const json& sim = j["sim"];
   ASSERT_TRUE(sim["lost_agents"].contains("1")) << sim.dump(2);
   EXPECT_EQ(sim["crashes"], json::array()) << sim.dump(2);
