@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <limits>
 
 namespace continuum::dds {
 
@@ -56,8 +55,6 @@ void put(std::array<double, N>& out, const Vec3& v) {
 
 Vec3 get(const std::array<double, 3>& a) { return Vec3(a[0], a[1], a[2]); }
 
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 }  // namespace
 
 void to_msg(std::uint64_t tick, double time_s, const agent::Odometry& o,
@@ -73,9 +70,9 @@ void to_msg(std::uint64_t tick, double time_s, const agent::Odometry& o,
   od.velocity_frame(1);
   put(od.velocity(), o.velocity_m_s);
   put(od.angular_velocity(), o.rate_rad_s);
-  od.position_variance() = {kNaN, kNaN, kNaN};
-  od.orientation_variance() = {kNaN, kNaN, kNaN};
-  od.velocity_variance() = {kNaN, kNaN, kNaN};
+  od.position_variance() = {agent::kNaN, agent::kNaN, agent::kNaN};
+  od.orientation_variance() = {agent::kNaN, agent::kNaN, agent::kNaN};
+  od.velocity_variance() = {agent::kNaN, agent::kNaN, agent::kNaN};
   od.reset_counter(0);
   od.quality(o.valid ? 1 : 0);
   out.last_fix_stamp_s(o.last_fix_stamp_s);
@@ -113,9 +110,9 @@ msg::SetpointCommand to_msg(std::uint64_t tick, const agent::VehicleSetpoint& sp
   put(t.position(), sp.position_m);
   put(t.velocity(), sp.velocity_m_s);
   put(t.acceleration(), sp.acceleration_m_s2);
-  t.jerk() = {kNaN, kNaN, kNaN};
+  t.jerk() = {agent::kNaN, agent::kNaN, agent::kNaN};
   t.yaw(sp.yaw_rad);
-  t.yawspeed(kNaN);
+  t.yawspeed(agent::kNaN);
   m.armed(sp.armed);
   return m;
 }

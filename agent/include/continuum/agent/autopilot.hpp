@@ -97,15 +97,9 @@ class Autopilot {
   /// descends (control.failsafe_descent) and disarms on touchdown. Before the
   /// first setpoint it stays disarmed.
   MotorCommand fly();
-  /// sense(), then fly(): one whole control tick.
-  MotorCommand update(double t_s, const ImuSample& imu) {
-    sense(t_s, imu);
-    return fly();
-  }
 
   enum Failsafe : std::uint8_t { kNone = 0, kHolding = 1, kDescending = 2, kLanded = 3 };
   Failsafe failsafe() const { return failsafe_; }
-  std::optional<double> failsafe_since_s() const { return failsafe_since_s_; }
 
   /// now minus the newest fix's measurement time (infinity without one).
   double mocap_age_s(double t_s) const {
