@@ -481,6 +481,8 @@ void AgentNode::publish_state(std::uint64_t tick) {
   state_msg_.deadlines_missed(static_cast<std::uint32_t>(deadlines_missed()));
   state_msg_.rejected_samples(
       static_cast<std::uint32_t>(rejected_states().total() + sensor_rejects_.total()));
+  state_msg_.guard_breaches(guard_ ? guard_->breaches() : 0);
+  state_msg_.guard_tripped(guard_ && guard_->tripped());
   state_->write(state_msg_);
 }
 

@@ -148,6 +148,8 @@ monitor::StateFrame state_frame_from_msg(const msg::AgentState& m, int topic_id)
   f.link_lost = m.link_lost();
   f.rejected_samples = m.rejected_samples();
   f.deadlines_missed = m.deadlines_missed();
+  f.guard_breaches = m.guard_breaches();
+  f.guard_tripped = m.guard_tripped();
   return f;
 }
 

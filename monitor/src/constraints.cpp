@@ -29,6 +29,8 @@ const char* to_string(Constraint c) {
       return "local_deviation";
     case Constraint::kGlobalDeviation:
       return "global_deviation";
+    case Constraint::kObstacle:
+      return "obstacle";
   }
   return "?";
 }
@@ -55,6 +57,17 @@ Containment follower_containment(const Eigen::MatrixXd& leaders_actual, const Ei
     d = -d;
   }
   return {d, d - epsilon_m};
+}
+
+ObstacleClearance obstacle_clearance(const std::vector<Obstacle>& obstacles,
+                                     const Eigen::VectorXd& p, double epsilon_m) {
+  ObstacleClearance best;
+  const ConvexPolytope centre = point_polytope(p);
+  for (std::size_t i = 0; i < obstacles.size(); ++i) {
+    const double m = clearance(centre, obstacles[i].shape) - epsilon_m;
+    if (m < best.margin_m) best = {static_cast<int>(i), m};
+  }
+  return best;
 }
 
 Containment leader_containment(const Eigen::MatrixXd& leaders_desired, double D_l_m,

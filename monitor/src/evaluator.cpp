@@ -18,6 +18,8 @@ double AgentResult::margin(Constraint c) const {
       return local_margin_m;
     case Constraint::kGlobalDeviation:
       return global_margin_m;
+    case Constraint::kObstacle:
+      return obstacle_margin_m;
   }
   return kNan;
 }
@@ -75,6 +77,8 @@ bool Evaluator::applicable(Constraint c) const {
     case Constraint::kLocalDeviation:
     case Constraint::kGlobalDeviation:
       return true;
+    case Constraint::kObstacle:
+      return !cfg_.obstacles.empty();
   }
   return false;
 }
@@ -166,6 +170,10 @@ Evaluation Evaluator::evaluate(const Sample& s, std::optional<double> plan_time_
       a.nearest_id = nb.id;
       a.nearest_m = nb.distance_m;
       a.collision_margin_m = collision_margin(nb.distance_m, epsilon_m());
+    }
+    if (applicable(Constraint::kObstacle)) {
+      a.obstacle_margin_m =
+          obstacle_clearance(cfg_.obstacles, planar(in.position_m), epsilon_m()).margin_m;
     }
     a.local_deviation_m = deviation(in.position_m, in.local_desired_m);
     a.local_margin_m = deviation_margin(a.local_deviation_m, delta_m());

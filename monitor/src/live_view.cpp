@@ -63,6 +63,8 @@ const char* short_name(Constraint c) {
       return "local dev";
     case Constraint::kGlobalDeviation:
       return "global dev";
+    case Constraint::kObstacle:
+      return "obstacle";
   }
   return "?";
 }
@@ -97,7 +99,8 @@ class Frame {
 
   std::string column_header(const RowStyle& st) const {
     std::string s = pad("agent", st.id_w) + pad("mode", st.mode_w);
-    for (Constraint c : kConstraints) s += pad(st.wide ? to_string(c) : short_name(c), st.cell_w);
+    for (Constraint c : kConstraints)
+      if (ev_.listed(c)) s += pad(st.wide ? to_string(c) : short_name(c), st.cell_w);
     return s + "tick";
   }
 
@@ -112,6 +115,7 @@ class Frame {
     std::string s = pad(std::to_string(id) + (ev_.is_leader(id) ? " L" : " F"), st.id_w) +
                     pad(a.seen ? continuum::to_string(a.mode) : "-", st.mode_w);
     for (Constraint c : kConstraints) {
+      if (!ev_.listed(c)) continue;
       const double m = margin(id, c);
       if (!ev_.applicable(c)) {
         s += paint(pad("n/a", st.cell_w), kDim);
@@ -129,6 +133,7 @@ class Frame {
     }
     return s + (a.seen ? std::to_string(a.last_tick) : "-") + (a.mission_complete ? " done" : "") +
            (a.fallback ? paint(" fallback", kYellow) : "") +
+           (a.guard_tripped ? paint(" guard", kRed) : "") +
            (a.silent ? paint(" silent", kRed) : "");
   }
 
@@ -232,7 +237,8 @@ class Frame {
     std::vector<std::string> lines{header(), team_line()};
     lines.push_back(pad("constraint", 18) + pad("so far", 10) + pad("worst (m)", 11) +
                     pad("agent", 7) + pad("now (m)", 10) + "agent");
-    for (Constraint c : kConstraints) lines.push_back(constraint_line(c));
+    for (Constraint c : kConstraints)
+      if (ev_.listed(c)) lines.push_back(constraint_line(c));
     const std::vector<int> order = worst_agents(ev_, latest_);
     // The title and the column header above the agents' lines.
     const std::size_t fixed = lines.size() + 2;

@@ -212,6 +212,7 @@ std::string report_text(const Evaluator& ev, const Judge& j, const RunInfo& run,
   os << pad("constraint", 18) << pad("status", 16) << pad("worst (m)", 11) << pad("t (s)", 10)
      << pad("tau (s)", 10) << pad("agent", 7) << "violated (s)\n";
   for (Constraint c : kConstraints) {
+    if (!ev.listed(c)) continue;
     const ConstraintRecord& r = j.total(c);
     os << pad(to_string(c), 18) << pad(record_status(ev, c, r), 16)
        << pad(r.evaluated() ? fmt(r.worst_margin_m) : "-", 11)
@@ -221,11 +222,13 @@ std::string report_text(const Evaluator& ev, const Judge& j, const RunInfo& run,
   }
   if (!ev.phases().empty()) {
     os << "\nworst margin (m) per plan phase (! = violated):\n" << pad("phase", 22);
-    for (Constraint c : kConstraints) os << pad(to_string(c), 18);
+    for (Constraint c : kConstraints)
+      if (ev.listed(c)) os << pad(to_string(c), 18);
     os << "\n";
     for (std::size_t i = 0; i < ev.phases().size(); ++i) {
       os << pad(ev.phases()[i].name(), 22);
       for (Constraint c : kConstraints) {
+        if (!ev.listed(c)) continue;
         const ConstraintRecord& r = j.in_phase(c, i);
         std::string cell = !ev.applicable(c) ? "n/a"
                            : !r.evaluated()  ? "-"

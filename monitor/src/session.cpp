@@ -56,6 +56,14 @@ void Session::on_state(const StateFrame& f) {
   af.link_lost = f.link_lost;
   af.rejected = f.rejected_samples;
   af.deadlines_missed = f.deadlines_missed;
+  af.guard_breaches = f.guard_breaches;
+  if (f.guard_tripped && !af.guard_tripped_at_s) {
+    af.guard_tripped_at_s = f.stamp_s;
+    std::fprintf(stderr,
+                 "continuum-monitor: agent %d's onboard guard tripped at t = %.3f s (%u "
+                 "breach(es)): it holds, then lands\n",
+                 f.id, f.stamp_s, f.guard_breaches);
+  }
   if (f.mode == FlightMode::kFailsafe && !af.failsafe_at_s) af.failsafe_at_s = f.stamp_s;
   if (f.mode == FlightMode::kLand && !af.land_at_s) af.land_at_s = f.stamp_s;
   const auto it = live_.find(f.id);
@@ -66,6 +74,7 @@ void Session::on_state(const StateFrame& f) {
     a.last_tick = f.tick;
     a.mission_complete = f.mission_complete;
     a.fallback = f.using_fallback;
+    a.guard_tripped = f.guard_tripped;
     a.silent = false;
   }
   const std::uint64_t mine = ev_.config().fingerprint;
@@ -222,10 +231,14 @@ nlohmann::json Session::summary_json(const Verdict& v) const {
                                         {"deadlines_missed", af.deadlines_missed},
                                         {"state_deadlines_missed", af.state_deadlines_missed},
                                         {"failsafe_at_s", opt(af.failsafe_at_s)},
-                                        {"land_at_s", opt(af.land_at_s)}};
+                                        {"land_at_s", opt(af.land_at_s)},
+                                        {"guard_breaches", af.guard_breaches},
+                                        {"guard_tripped_at_s", opt(af.guard_tripped_at_s)}};
     link_lost += af.link_lost;
+    if (af.guard_tripped_at_s) fj["guard_tripped"].push_back(id);
   }
   fj["link_lost_total"] = link_lost;
+  if (!fj.contains("guard_tripped")) fj["guard_tripped"] = nlohmann::json::array();
   j["lost_agents"] = nlohmann::json::object();
   j["lost_leaders"] = nlohmann::json::array();
   for (const auto& [id, t] : lost_at_) {
@@ -244,6 +257,14 @@ nlohmann::json Session::summary_json(const Verdict& v) const {
 std::string Session::summary_text(const Verdict& v) const {
   std::string text = report_text(ev_, judge_, run_info(), v);
   if (rejected_.total() > 0) text += "rejected states: " + rejected_.describe() + "\n";
+  for (const auto& [id, af] : faults_)
+    if (af.guard_tripped_at_s) {
+      char line[160];
+      std::snprintf(line, sizeof line,
+                    "onboard guard: agent %d tripped at t = %.3f s (%u breach(es))\n", id,
+                    *af.guard_tripped_at_s, af.guard_breaches);
+      text += line;
+    }
   return text;
 }
 

@@ -51,6 +51,9 @@ void expect_every_constraint_held(const json& j) {
   EXPECT_TRUE(j["monitor"]["held"].get<bool>()) << j["monitor"].dump(2);
   for (const char* c : {"containment", "collision", "local_deviation", "global_deviation"})
     EXPECT_TRUE(j["monitor"]["constraints"][c]["held"].get<bool>()) << c;
+  // A designed plan's vehicles never fly off it: no onboard guard trips.
+  EXPECT_EQ(j["monitor"]["faults"]["guard_tripped"], json::array()) << j["monitor"]["faults"];
+  EXPECT_EQ(j["monitor"]["contacts"], 0);
 }
 
 }  // namespace
@@ -67,4 +70,59 @@ TEST(DesignedFlight, ComposedShearRotationScaleHoldsEveryConstraint) {
   const Designed d = design_and_fly("config/missions/composed_manoeuvre.yaml");
   expect_every_constraint_held(d.flight);
   EXPECT_EQ(d.design.value("binding", ""), "theorem1");
+}
+
+// Experiment 2: the 12-agent team contracts, turns 45 degrees and passes a gap
+// 60 % of its reference width in the outdoor wind, with local followers. The
+// monitor judges every vehicle against the walls as well; the flight is
+// bit-for-bit repeatable (flown twice).
+TEST(DesignedFlight, TwelveAgentsPassAGapInWindHoldingEveryConstraint) {
+  const Designed d = design_and_fly("config/missions/gap_12.yaml");
+  expect_every_constraint_held(d.flight);
+  ASSERT_TRUE(d.flight.contains("monitor"));
+  const json& obstacle = d.flight["monitor"]["constraints"]["obstacle"];
+  EXPECT_TRUE(obstacle["applicable"].get<bool>());
+  EXPECT_TRUE(obstacle["held"].get<bool>()) << obstacle.dump(2);
+  EXPECT_GT(d.design.value("obstacle_clearance_m", -1.0), 0.0);  // the bounding simplex
+  EXPECT_EQ(d.design.value("amplification", 0.0), 2.0);
+  // Flyable: not the crawl of the 3 m lattice (0.025 m/s, 2004 s).
+  EXPECT_GT(d.design.value("v_max_m_s", 0.0), 0.5);
+  EXPECT_LT(d.design.value("duration_s", 1e9), 150.0);
+
+  const Designed again = design_and_fly("config/missions/gap_12.yaml");
+  ASSERT_TRUE(again.flight.contains("monitor"));
+  EXPECT_EQ(again.flight["monitor"]["constraints"], d.flight["monitor"]["constraints"]);
+  EXPECT_EQ(again.flight["agents"], d.flight["agents"]);
+  EXPECT_EQ(again.flight["sim_time_s"], d.flight["sim_time_s"]);
+}
+
+// The onboard guard acting in flight: the paper's team with vehicles whose
+// balls (epsilon 0.7 m) do not fit the contracted formation, so both
+// followers' containment margins fall below -guard.margin during the
+// contraction. Each follower's guard trips once, it holds for 1 s and lands
+// in place; the leaders fly on; the monitor names both and nothing touches.
+TEST(OnboardGuard, FollowersThatLeaveTheirTriangleHoldThenLandAndTheMonitorNamesThem) {
+  const auto f =
+      run({bin("continuum-launch"), source("config/five_agent.yaml"), "--json", "--no-monitor-live",
+           "--set", "guard.enabled=true", "--set", "team.epsilon=0.7"},
+          300);
+  EXPECT_EQ(f.status, 1) << f.err;  // violated: the balls do not fit, by construction
+  const json j = json::parse(f.out, nullptr, false);
+  ASSERT_TRUE(j.is_object() && j.contains("monitor")) << f.out;
+  const json& faults = j["monitor"]["faults"];
+  EXPECT_EQ(faults["guard_tripped"], json::array({4, 5})) << faults.dump(2);
+  for (const char* id : {"4", "5"}) {
+    const json& a = faults["agents"][id];
+    EXPECT_EQ(a["guard_breaches"], 1) << id;  // the first breach trips; then it stops checking
+    ASSERT_TRUE(a["guard_tripped_at_s"].is_number() && a["land_at_s"].is_number()) << a.dump(2);
+    // Hold for kAbortHold_s (1 s), then land: the lost-leader failsafe.
+    EXPECT_NEAR(a["land_at_s"].get<double>() - a["guard_tripped_at_s"].get<double>(), 1.0, 0.02)
+        << id;
+    EXPECT_EQ(j["monitor"]["agents"][id]["last_mode"], "landed") << id;
+  }
+  for (const char* id : {"1", "2", "3"})
+    EXPECT_TRUE(faults["agents"][id]["guard_tripped_at_s"].is_null());
+  EXPECT_EQ(j["monitor"]["contacts"], 0);
+  EXPECT_EQ(j["monitor"]["crashed"], json::array());
+  EXPECT_NE(f.err.find("agent 5's onboard guard tripped"), std::string::npos);
 }

@@ -89,6 +89,8 @@ struct Flight {
   /// Whether vehicle id is down (on the ground, crashed, motors stopped) at
   /// time t, in the ground truth (default: never; the synthetic team hovers).
   std::function<bool(int id, double t)> down = [](int, double) { return false; };
+  /// Changes an agent's state before it is sent (default: none).
+  std::function<void(StateFrame&, double tau)> edit;
 };
 
 // 60 Hz states (every 7th 400 Hz tick, close enough for a synthetic flight):
@@ -123,6 +125,7 @@ inline std::size_t fly(Session& s, const Flight& f) {
                                          : FlightMode::kLanded;
       auto st = state(id, tick, t, r, desired, mode, tau > T + 0.5);
       st.config_fingerprint = f.fingerprint;
+      if (f.edit) f.edit(st, tau);
       if (f.sends(id, t)) s.on_state(st);
       truth.positions_m[id] = r;
       if (f.down(id, t)) truth.down.insert(id);
@@ -152,6 +155,7 @@ inline Evaluation evaluation(const Evaluator& ev, double tau,
     a.collision_margin_m = margin(id, Constraint::kCollision);
     a.local_margin_m = margin(id, Constraint::kLocalDeviation);
     a.global_margin_m = margin(id, Constraint::kGlobalDeviation);
+    a.obstacle_margin_m = margin(id, Constraint::kObstacle);
     a.local_deviation_m = a.global_deviation_m = deviation_m;
     e.agents.push_back(a);
   }

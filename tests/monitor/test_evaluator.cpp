@@ -42,7 +42,8 @@ TEST(Evaluator, TeamFacts) {
   EXPECT_EQ(ev.ids(), (std::vector<int>{1, 2, 3, 4}));
   EXPECT_TRUE(ev.is_leader(3));
   EXPECT_FALSE(ev.is_leader(4));
-  for (cm::Constraint c : cm::kConstraints) EXPECT_TRUE(ev.applicable(c));
+  for (cm::Constraint c : cm::kConstraints)
+    EXPECT_EQ(ev.applicable(c), c != cm::Constraint::kObstacle) << cm::to_string(c);
   EXPECT_DOUBLE_EQ(ev.D_l_m(), 0.68);
   EXPECT_DOUBLE_EQ(ev.lambda_min(), continuum::theorem1(*ev.formation(), 0.28, 0.4).lambda_min);
   EXPECT_DOUBLE_EQ(ev.plan_duration_s(), 3.0);
@@ -211,4 +212,47 @@ TEST(MissionPhase, UnorderedLandingStaysJudgedOrderedLandingEndsIt) {
   s.agents[2].mode = FlightMode::kMission;
   s.time_s = 2.0;
   EXPECT_FALSE(ph.judge(s));  // cut for good
+}
+
+// The fixture team beside two obstacles: a box right of leader 2 (4, 0) and a
+// triangle above leader 3 (0, 3).
+constexpr const char* kObstacles = R"(
+obstacles:
+  - {name: box, box: {min: [5.0, -1.0], max: [6.0, 4.0]}}
+  - {name: roof, polygon: [[-1.0, 4.0], [1.0, 4.0], [0.0, 5.0]]}
+)";
+
+TEST(Evaluator, ObstacleMarginIsTheBallsClearanceFromTheNearestObstacle) {
+  const auto cfg =
+      cm::testing::team_config((std::string(cm::testing::kTeamYaml) + kObstacles).c_str());
+  const cm::Evaluator ev(cfg);
+  EXPECT_TRUE(ev.applicable(cm::Constraint::kObstacle));
+  cm::Sample s = at_reference(cfg);
+  // Leader 2 0.5 m inside the box: its ball overlaps by 0.5 + epsilon.
+  s.agents[2] = agent_at(Vec3(5.5, 0.0, 1.5), Vec3(4.0, 0.0, 1.5));
+  const cm::Evaluation e = ev.evaluate(s, 0.0);
+  // Leader 1 (0, 0): the box's face x = 5 is 5 m away, the roof's base 4 m.
+  EXPECT_EQ(cm::obstacle_clearance(cfg.obstacles, Eigen::Vector2d(0, 0), 0.28).index, 1);
+  EXPECT_NEAR(of(e, 1).obstacle_margin_m, 4.0 - 0.28, kTol);
+  EXPECT_EQ(cm::obstacle_clearance(cfg.obstacles, Eigen::Vector2d(5.5, 0), 0.28).index, 0);
+  EXPECT_NEAR(of(e, 2).obstacle_margin_m, -0.5 - 0.28, kTol);
+  EXPECT_NEAR(of(e, 2).margin(cm::Constraint::kObstacle), -0.78, kTol);
+  // Leader 3 (0, 3) is 1 m below the roof; the altitude plays no part.
+  EXPECT_NEAR(of(e, 3).obstacle_margin_m, 1.0 - 0.28, kTol);
+  // Follower 4 (1, 1): the roof's corner (1, 4) is 3 m away, the box 4 m.
+  EXPECT_NEAR(of(e, 4).obstacle_margin_m, 3.0 - 0.28, kTol);
+  // Without plan time too: obstacles need no plan.
+  EXPECT_NEAR(of(ev.evaluate(s, std::nullopt), 2).obstacle_margin_m, -0.78, kTol);
+}
+
+TEST(Evaluator, ObstacleClearanceIn3DIsFromTheBox) {
+  const std::vector<continuum::Obstacle> obstacles{
+      {"block", continuum::box(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(1, 1, 1))}};
+  EXPECT_NEAR(cm::obstacle_clearance(obstacles, Eigen::Vector3d(0.5, 0.5, 3.0), 0.28).margin_m,
+              2.0 - 0.28, kTol);
+  EXPECT_NEAR(cm::obstacle_clearance(obstacles, Eigen::Vector3d(0.5, 0.5, 0.9), 0.28).margin_m,
+              -0.1 - 0.28, kTol);
+  const cm::ObstacleClearance none = cm::obstacle_clearance({}, Eigen::Vector3d::Zero(), 0.28);
+  EXPECT_EQ(none.index, -1);
+  EXPECT_TRUE(std::isinf(none.margin_m));
 }

@@ -243,6 +243,87 @@ TEST(Session, StateDeadlinesAreCountedWhileTheAgentFlies) {
       0);
 }
 
+// The agent publishes its guard's breach count and trip (AgentState); the
+// monitor says when it tripped, in the summary, the JSON and the live table.
+TEST(Session, TheGuardsTripIsCountedAndShown) {
+  const auto cfg = cm::testing::team_config();
+  cm::Session s(cfg, {});
+  Flight f;
+  // Follower 4's guard finds breaches from tau = 1 s and trips at the first.
+  f.edit = [](cm::StateFrame& st, double tau) {
+    if (st.id != 4 || tau < 1.0) return;
+    st.guard_breaches = 1 + static_cast<std::uint32_t>((tau - 1.0) * 10.0);
+    st.guard_tripped = true;
+  };
+  fly(s, f);
+  const cm::Verdict v = s.finish(false, false);
+  const auto j = s.summary_json(v);
+  const auto& a = j["faults"]["agents"]["4"];
+  ASSERT_TRUE(a["guard_tripped_at_s"].is_number()) << j["faults"].dump(2);
+  // The first state at tau >= 1 s: tick 7k with 7k / 400 >= 2 s.
+  EXPECT_NEAR(a["guard_tripped_at_s"].get<double>(), 2.0, 7.0 / 400.0);
+  EXPECT_GE(a["guard_tripped_at_s"].get<double>(), 2.0);
+  // The last state's count (tick 1995, tau = 3.9875 s: 1 + 29).
+  EXPECT_EQ(a["guard_breaches"].get<int>(), 30);
+  EXPECT_EQ(j["faults"]["guard_tripped"], nlohmann::json::array({4}));
+  EXPECT_TRUE(j["faults"]["agents"]["1"]["guard_tripped_at_s"].is_null());
+  EXPECT_EQ(j["faults"]["agents"]["1"]["guard_breaches"], 0);
+  const std::string text = s.summary_text(v);
+  EXPECT_NE(text.find("onboard guard: agent 4 tripped at t = 2.0"), std::string::npos) << text;
+  std::string row4;
+  for (const std::string& l : s.live_view(false, {200, 40}))
+    if (l.rfind("4 F", 0) == 0) row4 = l;
+  EXPECT_NE(row4.find(" guard"), std::string::npos) << row4;
+}
+
+TEST(Session, WithoutATripNoGuardIsReported) {
+  cm::Session s(cm::testing::team_config(), {});
+  fly(s, Flight{});
+  const cm::Verdict v = s.finish(false, false);
+  const auto j = s.summary_json(v);
+  EXPECT_EQ(j["faults"]["guard_tripped"], nlohmann::json::array());
+  EXPECT_EQ(s.summary_text(v).find("onboard guard"), std::string::npos);
+  for (const std::string& l : s.live_view(false, {200, 40}))
+    EXPECT_EQ(l.find(" guard"), std::string::npos) << l;
+}
+
+// A team with obstacles: a leader that flies into one violates the obstacle
+// constraint; the paper's four constraints read as before, and without
+// obstacles the summary has no obstacle row.
+TEST(Session, AVehicleInsideAnObstacleIsAViolation) {
+  const std::string yaml =
+      std::string(cm::testing::kTeamYaml) +
+      "obstacles:\n  - {name: wall, box: {min: [6.5, -1.0], max: [7.5, 4.0]}}\n";
+  cm::Session s(cm::testing::team_config(yaml.c_str()), {});
+  Flight f;
+  // Leader 2 (from (4, 0) to (5, 0) over the plan) 2.5 m to the right for tau in [1, 1.5).
+  f.offset = [](int id, double tau) {
+    return id == 2 && tau >= 1.0 && tau < 1.5 ? Vec3(2.5, 0, 0) : Vec3::Zero();
+  };
+  fly(s, f);
+  const cm::Verdict v = s.finish(false, false);
+  EXPECT_EQ(v.exit_code, 1);
+  const auto& r = s.judge().total(cm::Constraint::kObstacle);
+  EXPECT_FALSE(r.held());
+  EXPECT_EQ(r.worst_agent, 2);
+  EXPECT_NEAR(r.violated_time_s, 0.5, 0.03);
+  const auto j = s.summary_json(v);
+  EXPECT_EQ(j["constraints"]["obstacle"]["applicable"], true);
+  EXPECT_EQ(j["constraints"]["obstacle"]["held"], false);
+  // Leader 1 ends the plan at (1, 0), 5.5 m from the wall.
+  EXPECT_NEAR(j["agents"]["1"]["worst_margin_m"]["obstacle"].get<double>(), 5.5 - 0.28, 1e-9);
+  EXPECT_NE(s.summary_text(v).find("obstacle"), std::string::npos);
+
+  cm::Session plain(cm::testing::team_config(), {});
+  fly(plain, Flight{});
+  const cm::Verdict pv = plain.finish(false, false);
+  EXPECT_EQ(pv.exit_code, 0);
+  EXPECT_EQ(plain.summary_json(pv)["constraints"]["obstacle"]["applicable"], false);
+  EXPECT_EQ(plain.summary_text(pv).find("obstacle"), std::string::npos);
+  for (const std::string& l : plain.live_view(false, {200, 40}))
+    EXPECT_EQ(l.find("obstacle"), std::string::npos) << l;
+}
+
 TEST(Session, AStateFarInThePastIsRejected) {
   const auto cfg = cm::testing::team_config();
   cm::Session s(cfg, {});

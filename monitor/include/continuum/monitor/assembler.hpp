@@ -36,6 +36,8 @@ struct StateFrame {
   std::uint32_t link_lost = 0;
   std::uint32_t rejected_samples = 0;
   std::uint32_t deadlines_missed = 0;  ///< DDS DEADLINEs the agent missed while flying
+  std::uint32_t guard_breaches = 0;    ///< onboard guard checks that found a breach
+  bool guard_tripped = false;          ///< the guard took the vehicle off the plan
 };
 
 /// The simulator's ground truth of one tick (GroundTruth without DDS).

@@ -1,5 +1,6 @@
 // The paper's four flight constraints (Romano et al., Sec. III and V, Fig. 5/6)
-// as pure functions of positions. Every function returns a margin in metres:
+// and the obstacles of the team's config, as pure functions of positions. Every function returns a
+// margin in metres:
 // >= 0 means the constraint holds, < 0 that it is violated (on the edge holds).
 #pragma once
 
@@ -9,22 +10,26 @@
 #include <map>
 #include <optional>
 #include <string_view>
+#include <vector>
 
+#include "continuum/obstacles.hpp"
 #include "continuum/types.hpp"
 
 namespace continuum::monitor {
 
 enum class Constraint {
-  kContainment,     ///< followers in the actual leading simplex, leaders in the bounding one
-  kCollision,       ///< nearest neighbour farther than 2 epsilon
-  kLocalDeviation,  ///< |r_i - r_i,d| <= delta
-  kGlobalDeviation  ///< |r_i - r_i,HT| <= delta
+  kContainment,      ///< followers in the actual leading simplex, leaders in the bounding one
+  kCollision,        ///< nearest neighbour farther than 2 epsilon
+  kLocalDeviation,   ///< |r_i - r_i,d| <= delta
+  kGlobalDeviation,  ///< |r_i - r_i,HT| <= delta
+  kObstacle          ///< every vehicle's ball clear of every obstacle (configs with obstacles)
 };
-inline constexpr std::array<Constraint, 4> kConstraints = {
+inline constexpr std::array<Constraint, 5> kConstraints = {
     Constraint::kContainment, Constraint::kCollision, Constraint::kLocalDeviation,
-    Constraint::kGlobalDeviation};
+    Constraint::kGlobalDeviation, Constraint::kObstacle};
 
-/// "containment", "collision", "local_deviation", "global_deviation" (JSON keys).
+/// "containment", "collision", "local_deviation", "global_deviation",
+/// "obstacle" (JSON keys).
 const char* to_string(Constraint c);
 std::optional<Constraint> constraint_from_string(std::string_view s);
 
@@ -65,6 +70,20 @@ inline double collision_margin(double nearest_m, double epsilon_m) {
 /// |r - desired| (3-D).
 inline double deviation(const Vec3& r, const Vec3& desired) { return (r - desired).norm(); }
 inline double deviation_margin(double deviation_m, double delta_m) { return delta_m - deviation_m; }
+
+/// The obstacle nearest to a vehicle and the vehicle's margin from it.
+struct ObstacleClearance {
+  int index = -1;  ///< into the obstacle list; -1 with no obstacle
+  double margin_m = std::numeric_limits<double>::infinity();
+};
+/// Clearance of the ball of radius epsilon at p from the nearest obstacle:
+/// the signed distance of its centre (negative inside) minus epsilon. p has
+/// the obstacles' dimension (a 2-D obstacle is a prism of infinite height, so
+/// a planar team's altitude does not matter). Exact in 2-D; in 3-D, beyond a
+/// box's edges and corners, a lower bound (obstacles.hpp's clearance), so a
+/// vehicle judged clear is clear. Throws std::invalid_argument on shapes.
+ObstacleClearance obstacle_clearance(const std::vector<Obstacle>& obstacles,
+                                     const Eigen::VectorXd& p, double epsilon_m);
 
 /// Smallest singular value of the Q that maps the reference leading simplex P0
 /// onto the leaders' actual positions P (both (n+1) x n rows, same order);

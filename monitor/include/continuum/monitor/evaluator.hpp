@@ -1,5 +1,6 @@
 // One sample of a flight (every agent at one tick) evaluated against the four
-// constraints, with the team's formation and plan. DDS-free.
+// constraints and the config's obstacles, with the team's formation and plan.
+// DDS-free.
 #pragma once
 
 #include <Eigen/Core>
@@ -54,6 +55,8 @@ struct AgentResult {
   double local_margin_m = kNan;
   double global_deviation_m = kNan;
   double global_margin_m = kNan;
+  /// The vehicle's ball's clearance from the nearest obstacle (obstacle_clearance).
+  double obstacle_margin_m = kNan;
   /// |reported r_i,HT - plan's r_i,HT|: nonzero means agent and monitor
   /// disagree about plan time (m).
   double reported_global_error_m = kNan;
@@ -94,8 +97,12 @@ class Evaluator {
   bool has_formation() const { return formation_ != nullptr; }
   const Formation* formation() const { return formation_.get(); }
   const PlanTrajectory& plan() const { return *plan_; }
-  /// Containment and collision need a team; a single vehicle has only deviations.
+  /// Containment and collision need a team; a single vehicle has only
+  /// deviations; the obstacle constraint needs obstacles in the config.
   bool applicable(Constraint c) const;
+  /// Listed in the text summary and the live view: all but an obstacle
+  /// constraint without obstacles, so the paper's teams read as its four.
+  bool listed(Constraint c) const { return c != Constraint::kObstacle || applicable(c); }
 
   double epsilon_m() const { return cfg_.team.epsilon_m; }
   double delta_m() const { return cfg_.team.delta_m; }

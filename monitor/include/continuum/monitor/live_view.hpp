@@ -25,8 +25,9 @@ struct LiveAgent {
   std::uint64_t last_tick = 0;
   bool mission_complete = false;
   bool seen = false;
-  bool fallback = false;  ///< its newest state says it flies its global position
-  bool silent = false;    ///< its state DEADLINE passed since its newest state
+  bool fallback = false;       ///< its newest state says it flies its global position
+  bool silent = false;         ///< its state DEADLINE passed since its newest state
+  bool guard_tripped = false;  ///< its onboard guard took it off the plan
 };
 
 /// The room the live view has, in character cells.

@@ -125,7 +125,9 @@ class Session {
     std::uint32_t deadlines_missed = 0;        ///< as the agent reports them
     std::uint64_t state_deadlines_missed = 0;  ///< its state stream's, seen by this monitor
     std::optional<double> failsafe_at_s;
-    std::optional<double> land_at_s;  ///< stamp of its first state in kLand
+    std::optional<double> land_at_s;           ///< stamp of its first state in kLand
+    std::uint32_t guard_breaches = 0;          ///< as the agent reports them
+    std::optional<double> guard_tripped_at_s;  ///< stamp of its first state saying so
   };
   std::map<int, AgentFaults> faults_;  ///< agent -> the monitor's clock when it was lost
   bool flight_ended_ = false;
