@@ -1,16 +1,17 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- Localhost-only Fast DDS profile: the default for tests and single-machine
-     runs. UDP is bound to 127.0.0.1 (nothing leaves the machine) and shared
-     memory carries the data between local processes. Load it with
+     runs. UDP bound to 127.0.0.1 (nothing leaves the machine), discovery by
+     SPDP multicast on loopback. No shared-memory transport: on this 2-core
+     machine UDP on loopback is faster (the paper's five-agent lockstep flight
+     at 15-18x real time against 11-15x with SHM, the 50-agent team at 1.33x
+     against 0.97x), and with 100 participants the SHM transport's port queues
+     overflow during discovery (SharedMemTransport::push_discard) so that the
+     team never finished matching (docs/architecture.md). Load it with
      FASTRTPS_DEFAULT_PROFILES_FILE=config/dds_localhost.xml (continuum-launch
      does this for its children). -->
 <dds>
   <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
     <transport_descriptors>
-      <transport_descriptor>
-        <transport_id>continuum_shm</transport_id>
-        <type>SHM</type>
-      </transport_descriptor>
       <transport_descriptor>
         <transport_id>continuum_udp_localhost</transport_id>
         <type>UDPv4</type>
@@ -22,7 +23,6 @@
     <participant profile_name="continuum_localhost" is_default_profile="true">
       <rtps>
         <userTransports>
-          <transport_id>continuum_shm</transport_id>
           <transport_id>continuum_udp_localhost</transport_id>
         </userTransports>
         <useBuiltinTransports>false</useBuiltinTransports>

@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "continuum/dds/lease.hpp"
+#include "continuum/dds/ports.hpp"
 #include "continuum/dds/security.hpp"
 
 namespace continuum::dds {
@@ -47,10 +48,11 @@ std::string prefix_of(const eprosima::fastrtps::rtps::GUID_t& guid) {
 /// Participant-level discovery and authentication events, for trace().
 class Tracer : public fdds::DomainParticipantListener {
  public:
-  void on_participant_discovery(fdds::DomainParticipant*,
-                                eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
+  void on_participant_discovery(
+      fdds::DomainParticipant*,
+      eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using I = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
-    const char* what = info.status == I::DISCOVERED_PARTICIPANT  ? "discovered"
+    const char* what = info.status == I::DISCOVERED_PARTICIPANT    ? "discovered"
                        : info.status == I::CHANGED_QOS_PARTICIPANT ? "changed"
                        : info.status == I::REMOVED_PARTICIPANT     ? "removed"
                                                                    : "dropped";
@@ -75,9 +77,8 @@ bool trace_enabled() {
 
 void trace(const std::string& what) {
   if (!trace_enabled()) return;
-  const double t = std::chrono::duration<double>(
-                       std::chrono::system_clock::now().time_since_epoch())
-                       .count();
+  const double t =
+      std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
   std::fprintf(stderr, "continuum-dds %s %.3f s: %s\n", trace_name().c_str(), t, what.c_str());
 }
 
@@ -91,6 +92,7 @@ Participant::Participant(int domain_id, const std::string& name, const std::stri
   fdds::DomainParticipantQos qos;
   factory->get_default_participant_qos(qos);
   qos.name(name);
+  qos.wire_protocol().builtin.mutation_tries = kParticipantIdTries;
   if (!security_dir.empty()) {
     // Fast DDS says only "initialization error" about a bad file: say what it is.
     const IdentityFiles files = identity_files(security_dir);
@@ -113,11 +115,11 @@ Participant::Participant(int domain_id, const std::string& name, const std::stri
       eprosima::fastdds::dds::Log::SetVerbosity(eprosima::fastdds::dds::Log::Warning);
     }
   }
-  participant_ = factory->create_participant(domain_id, qos, tracer_.get(),
-                                             fdds::StatusMask::none());
+  participant_ =
+      factory->create_participant(domain_id, qos, tracer_.get(), fdds::StatusMask::none());
   if (trace_enabled())
-    trace("participant " + prefix_of(participant_ ? participant_->guid()
-                                                  : eprosima::fastrtps::rtps::GUID_t()));
+    trace("participant " +
+          prefix_of(participant_ ? participant_->guid() : eprosima::fastrtps::rtps::GUID_t()));
   if (!participant_)
     throw DdsError("cannot create DDS participant on domain " + std::to_string(domain_id));
   publisher_ = participant_->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
@@ -151,7 +153,7 @@ void apply_preset(EndpointQos& q, Qos qos, int keep_all_samples) {
   // process leaves a shared interprocess mutex locked, and Fast DDS 2.9.1
   // aborts the survivor ("Interprocess mutex timeout when locking. Possible
   // deadlock: owner died without unlocking?"), seen on the simulator when an
-  // agent was killed mid-flight. The SHM transport still carries the data.
+  // agent was killed mid-flight.
   q.data_sharing().off();
   switch (qos) {
     case Qos::kStream:

@@ -63,7 +63,8 @@ bool parent_exists(const std::string& path) {
 int main(int argc, char** argv) {
   CLI::App app{
       "continuum-monitor: judges a continuum-deformation flight against the four constraints "
-      "(containment, collision avoidance, local and global deviation) from the agents' states and "
+      "(containment, collision avoidance, local and global deviation) and the config's obstacles, "
+      "if any, from the agents' states and "
       "the simulator's ground truth; runs until every agent reports mission_complete.\n"
       "Exit status: 0 every constraint held, 1 one was violated, 2 bad input, 3 interrupted, "
       "timed out or an incomplete record, 4 DDS failure."};
@@ -179,10 +180,22 @@ int main(int argc, char** argv) {
     std::optional<clock::time_point> ended_at;
     std::size_t drawn_lines = 0;
     bool ready_written = ready_file.empty();
+    auto last_wait_note = start;
     while (true) {
       if (!ready_written && node.all_matched()) {
         std::ofstream(ready_file) << "ready\n";
         ready_written = true;
+      }
+      if (!ready_written && clock::now() - last_wait_note >= std::chrono::seconds(10)) {
+        // What discovery has not delivered, so a stalled start says where.
+        last_wait_note = clock::now();
+        const auto missing = node.unmatched();
+        std::string list;
+        for (std::size_t i = 0; i < missing.size() && i < 12; ++i)
+          list += (i ? ", " : "") + missing[i];
+        if (missing.size() > 12) list += " and " + std::to_string(missing.size() - 12) + " more";
+        if (!missing.empty())
+          std::fprintf(stderr, "continuum-monitor: not matched yet: %s\n", list.c_str());
       }
       cm::Inbox in = node.take(std::chrono::milliseconds(50));
       for (const auto& m : in.missions) session->on_mission(m);

@@ -129,10 +129,14 @@ std::uint64_t MonitorNode::samples_lost() const {
   return n;
 }
 
-bool MonitorNode::all_matched() const {
-  for (const auto& r : states_)
-    if (r->matched() == 0) return false;
-  return !truth_ || truth_->matched() > 0;
+std::vector<std::string> MonitorNode::unmatched() const {
+  std::vector<std::string> out;
+  for (std::size_t i = 0; i < states_.size(); ++i)
+    if (states_[i]->matched() == 0) out.push_back("agent " + std::to_string(ids_[i]) + "'s state");
+  if (truth_ && truth_->matched() == 0) out.push_back("the ground truth");
+  return out;
 }
+
+bool MonitorNode::all_matched() const { return unmatched().empty(); }
 
 }  // namespace continuum::monitor

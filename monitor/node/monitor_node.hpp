@@ -19,6 +19,7 @@
 #include <memory>
 #include <mutex>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "continuum.h"
@@ -54,6 +55,9 @@ class MonitorNode {
   /// Every agent's state reader (and the ground-truth reader, if any) has
   /// matched a writer: from now on no sample of the team is missed.
   bool all_matched() const;
+  /// What has not matched yet: "agent <id>'s state" per agent, and "the
+  /// ground truth" (for the monitor's wait message).
+  std::vector<std::string> unmatched() const;
 
   /// Samples the writers of states and ground truth dropped before this
   /// monitor had them (it was more than their history behind).

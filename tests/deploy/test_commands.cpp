@@ -64,6 +64,12 @@ TEST(DeployCommands, DiscoveryServerFirstAndEveryTeamProcessItsClient) {
   for (std::size_t i = 1; i < cmds.size(); ++i)
     EXPECT_TRUE(has_env(cmds[i], "ROS_DISCOVERY_SERVER=127.0.0.1:40123")) << cmds[i].name;
   EXPECT_EQ(cl::netns_roles(opt, five()).back(), "discovery");
+  // With the server's own profile (config/dds_discovery_server.xml): -x FILE.
+  dep.discovery_profile = "/c/dds_discovery_server.xml";
+  EXPECT_EQ(
+      cl::team_commands(opt, five(), "/bin", 9, "/p.xml", kFiles, false, dep)[0].argv,
+      (std::vector<std::string>{"/usr/bin/fast-discovery-server", "-i", "0", "-l", "127.0.0.1",
+                                "-p", "40123", "-x", "/c/dds_discovery_server.xml"}));
 }
 
 TEST(DeployCommands, ProbeFindsAFreeLoopbackPort) {

@@ -114,6 +114,53 @@ TEST_F(MultiHost, FiveAgentFlightWithDiscoveryServer) {
   EXPECT_GT(net.rx_bytes("discovery"), 20'000);
 }
 
+// Issue 13: a generated 50-agent team, every process in a network namespace
+// of its own (53 hosts and the server), found through the discovery server
+// over a bridge that forwards no multicast, flies a short plan in lockstep
+// through the setpoint interface.
+TEST_F(MultiHost, FiftyAgentsAcrossNamespacesThroughTheDiscoveryServer) {
+  constexpr int kAgents = 50;
+  std::vector<std::string> r{"launch", "sim", "monitor", "discovery"};
+  for (int i = 1; i <= kAgents; ++i) r.push_back("agent" + std::to_string(i));
+  TestNetwork net(r, false);
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("continuum-multihost-50-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string team = (dir / "team50.yaml").string();
+  const auto g = run({bin("continuum-team"), "generate", "--agents", std::to_string(kAgents),
+                      "--follower-mode", "global", "--spacing", "2", "-o", team});
+  ASSERT_EQ(g.status, 0) << g.err;
+  const auto f = run({bin("continuum-launch"), team, "--json", "--netns", net.prefix(),
+                      "--dds-profile", source("config/dds_multihost.xml"), "--discovery-server",
+                      "--timeout", "400", "--set", "vehicle.interface=setpoint", "--set",
+                      "plan.waypoints=[{scale: 1.0}, {scale: 0.9, hold: 1.0}]", "--set",
+                      "plan.segment_duration=4"},
+                     500);
+  std::filesystem::remove_all(dir);
+  const std::string tail = f.err.substr(f.err.size() > 6000 ? f.err.size() - 6000 : 0);
+  EXPECT_EQ(f.status, 0) << tail;
+  const json j = json::parse(f.out, nullptr, false);
+  ASSERT_TRUE(j.is_object() && j.contains("monitor")) << f.out << tail;
+  EXPECT_EQ(j["outcome"], "flight_ended");
+  ASSERT_TRUE(j["startup"]["all_matched_s"].is_number()) << j["startup"].dump(2);
+  std::printf("50 agents in namespaces: every agent matched after %.2f s, %.3fx real time\n",
+              j["startup"]["all_matched_s"].get<double>(), j.value("real_time_factor", 0.0));
+  EXPECT_TRUE(j["monitor"]["held"].get<bool>()) << j["monitor"]["reason"];
+  for (const char* c : {"containment", "collision", "local_deviation", "global_deviation"})
+    EXPECT_TRUE(j["monitor"]["constraints"][c]["held"].get<bool>()) << c;
+  int agents = 0;
+  for (const auto& [name, how] : j["processes"].items()) {
+    EXPECT_EQ(how, "exited with status 0") << name;
+    agents += name.rfind("agent ", 0) == 0;
+  }
+  EXPECT_EQ(agents, kAgents);
+  // Each vehicle's odometry reached its agent through its own eth0, and every
+  // participant's discovery went through the server.
+  for (int i = 1; i <= kAgents; ++i)
+    EXPECT_GT(net.rx_bytes("agent" + std::to_string(i)), 50'000) << i;
+  EXPECT_GT(net.rx_bytes("discovery"), 100'000);
+}
+
 // docs/deploy.md's two-machine procedure, with two namespaces for the two
 // machines and every command typed as there (ip netns exec in front): host A
 // runs the simulator, the monitor and, once the monitor is ready, the

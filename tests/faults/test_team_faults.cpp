@@ -6,6 +6,7 @@
 
 #include <sys/prctl.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstdio>
 #include <nlohmann/json.hpp>
@@ -40,14 +41,21 @@ std::vector<std::string> launch(const std::vector<std::string>& extra) {
   return argv;
 }
 
-// Waits until the team is airborne: the MissionCommand is out (launcher's
-// line) and then some wall time, which in lockstep is well past take-off
-// (0.5 s) and well before landing (~33 s simulated) at any measured speed.
-// In simulated time, whatever the load: the simulator says when the plan
-// begins; a second of wall time later the team is flying it.
-void wait_airborne(ft::LiveRun& l) {
+// Waits until the team is airborne: the simulator says the plan began (7.125 s
+// simulated, long after take-off at 0.5 s), then `settle` of wall time, which
+// must stay well inside the 22.5 s plan at the interface's speed: motors fly
+// at about 6x real time, so 1 s is about 6 s into the plan; the setpoint
+// interface flies at up to 25x and gets 0.2 s.
+void wait_airborne(ft::LiveRun& l, std::chrono::milliseconds settle = 1000ms) {
   ASSERT_TRUE(l.wait_line("continuum-sim: mission started at", 120.0)) << l.err();
-  std::this_thread::sleep_for(1s);
+  std::this_thread::sleep_for(settle);
+}
+
+// The setpoint interface's settle time (see wait_airborne).
+constexpr std::chrono::milliseconds kSetpointSettle = 200ms;
+
+bool setpoint_interface(const std::vector<std::string>& extra) {
+  return std::find(extra.begin(), extra.end(), "vehicle.interface=setpoint") != extra.end();
 }
 
 // Local mode, follower 5 killed: it is follower 4's in-neighbour, so one run
@@ -118,7 +126,7 @@ namespace {
 // agent says the leader is lost. Fills the launcher's JSON.
 void kill_leader_one(const std::vector<std::string>& extra, json* out) {
   ft::LiveRun l(launch(extra));
-  wait_airborne(l);
+  wait_airborne(l, setpoint_interface(extra) ? kSetpointSettle : 1000ms);
   const auto pid = l.child({"--id", "1"});
   ASSERT_TRUE(pid) << l.err();
   ASSERT_EQ(::kill(*pid, SIGKILL), 0);
@@ -175,7 +183,7 @@ TEST(TeamFaults, LeaderKilledTheTeamHoldsItsFormationAndLands) {
 TEST(TeamFaults, SetpointInterfaceAgentKilledItsAutopilotHoldsAndLands) {
   ft::LiveRun l(
       launch({"--set", "team.follower_mode=local", "--set", "vehicle.interface=setpoint"}));
-  wait_airborne(l);
+  wait_airborne(l, kSetpointSettle);
   const auto pid = l.child({"--id", "5"});
   ASSERT_TRUE(pid) << l.err();
   ASSERT_EQ(::kill(*pid, SIGKILL), 0);
@@ -227,7 +235,7 @@ namespace {
 
 void simulator_killed_agents_failsafe_and_exit(const std::vector<std::string>& extra) {
   ft::LiveRun l(launch(extra));
-  wait_airborne(l);
+  wait_airborne(l, setpoint_interface(extra) ? kSetpointSettle : 1000ms);
   const auto pid = l.child({"--stats-file"});  // only the sim gets one from the launcher
   ASSERT_TRUE(pid) << l.err();
   const auto killed_at = ft::WallClock::now();
@@ -544,8 +552,8 @@ TEST(TeamFaults, CtrlCInRealTimeLandsTheTeamThenStops) {
 // Ctrl-C in lockstep stops the five-vehicle team at once and cleanly.
 TEST(TeamFaults, CtrlCInLockstepStopsCleanly) {
   ft::LiveRun l(launch({}));
-  ASSERT_TRUE(l.wait_line("mission start at", 60.0)) << l.err();
-  std::this_thread::sleep_for(2s);
+  // Mid-plan whatever the speed: the whole lockstep flight can take under 2 s.
+  wait_airborne(l, 200ms);
   ASSERT_EQ(::kill(l.pid(), SIGINT), 0);
   EXPECT_EQ(l.finish(60.0), 130) << l.err();
   const json j = parse(l.out(), l.err());

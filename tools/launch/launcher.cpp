@@ -304,11 +304,17 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
   const fs::path bin(bin_dir);
   std::vector<SpawnOptions> out;
 
-  if (!dep.discovery_exe.empty())
-    out.push_back({"discovery",
-                   {dep.discovery_exe, "-i", "0", "-l", dep.discovery_address, "-p",
-                    std::to_string(dep.discovery_port)},
-                   {"FASTRTPS_DEFAULT_PROFILES_FILE=" + dds_profile}});
+  if (!dep.discovery_exe.empty()) {
+    std::vector<std::string> argv{dep.discovery_exe,
+                                  "-i",
+                                  "0",
+                                  "-l",
+                                  dep.discovery_address,
+                                  "-p",
+                                  std::to_string(dep.discovery_port)};
+    if (!dep.discovery_profile.empty()) argv.insert(argv.end(), {"-x", dep.discovery_profile});
+    out.push_back({"discovery", argv, {"FASTRTPS_DEFAULT_PROFILES_FILE=" + dds_profile}});
+  }
 
   SpawnOptions sim{"sim", common({(bin / "continuum-sim").string()}), env};
   // The monitor must see the flight's ground truth from its first tick.

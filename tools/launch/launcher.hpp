@@ -97,6 +97,9 @@ struct Deployment {
   std::string discovery_exe;      ///< fast-discovery-server, with --discovery-server
   std::string discovery_address;  ///< where it listens (IPv4)
   int discovery_port = 0;
+  /// The server's own profile (config/dds_discovery_server.xml), given with
+  /// -x; empty: the server's built-in defaults.
+  std::string discovery_profile;
   /// Secured: the PKI directory; each process gets --security PKI/<identity>.
   std::string pki;
 };

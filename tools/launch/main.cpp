@@ -23,6 +23,7 @@
 #include "continuum/config.hpp"
 #include "continuum/dds/dds.hpp"
 #include "continuum/dds/grants.hpp"
+#include "continuum/dds/ports.hpp"
 #include "continuum/dds/security.hpp"
 #include "continuum/dds/topics.hpp"
 #include "continuum/peer_health.hpp"
@@ -38,6 +39,11 @@ namespace cl = continuum::launch;
 namespace fs = std::filesystem;
 
 namespace {
+
+// Above this many agents multicast discovery costs more than the discovery
+// server (bench_scale: 50 agents 1.27x against 1.57x, 100 agents 0.27x
+// against 0.52x; at 20 the two are even).
+constexpr std::size_t kLargeTeam = 20;
 
 using MissionWriter =
     cdds::Writer<continuum::msg::MissionCommand, continuum::msg::MissionCommandPubSubType>;
@@ -744,6 +750,10 @@ int main(int argc, char** argv) {
       }
     }
   }
+  if (!opt->discovery_server && !secured.secure && cfg.agents.size() > kLargeTeam)
+    std::cerr << "continuum-launch: " << cfg.agents.size()
+              << " agents: --discovery-server discovers and flies a team this large faster than "
+                 "multicast discovery (docs/deploy.md, \"A hundred processes on one host\")\n";
   if (opt->discovery_server) {
     dep.discovery_exe = cl::find_discovery_server();
     if (dep.discovery_exe.empty()) {
@@ -751,6 +761,10 @@ int main(int argc, char** argv) {
                    "package fastdds-tools) on PATH\n";
       return cl::kExitBadInput;
     }
+    std::error_code ec;
+    if (const std::string p = cl::default_config_dir() + "/dds_discovery_server.xml";
+        fs::is_regular_file(p, ec))
+      dep.discovery_profile = p;
     const std::string ns =
         opt->netns.empty() ? "" : cl::netns_path(cl::netns_name(opt->netns, "discovery"));
     std::string err;
@@ -772,6 +786,22 @@ int main(int argc, char** argv) {
 
   std::optional<cl::DomainLock> lock;
   const std::string lock_dir = cl::domain_lock_dir();
+  // The simulator, the agents, the monitor and this launcher share the host
+  // (in --netns every namespace is a host of its own, but the bound is cheap).
+  const int participants = static_cast<int>(cfg.agents.size()) + 3;
+  const int last_domain = std::min(cl::DomainLock::kLastAuto, cdds::max_domain_for(participants));
+  if (last_domain < cl::DomainLock::kFirstAuto) {
+    std::cerr << "continuum-launch: " << participants
+              << " DDS participants on one host exceed the RTPS port range on every domain\n";
+    return cl::kExitBadInput;
+  }
+  if (opt->domain && *opt->domain > last_domain) {
+    std::cerr << "continuum-launch: on domain " << *opt->domain << " the team's " << participants
+              << " DDS participants (simulator, agents, monitor, launcher) would need ports up to "
+              << cdds::highest_port(*opt->domain, participants - 1)
+              << ", beyond 65535: choose a domain of at most " << last_domain << "\n";
+    return cl::kExitBadInput;
+  }
   try {
     if (opt->domain) {
       lock = cl::DomainLock::try_acquire(*opt->domain, lock_dir);
@@ -782,10 +812,11 @@ int main(int argc, char** argv) {
         return cl::kExitBadInput;
       }
     } else {
-      lock = cl::DomainLock::acquire_any(static_cast<std::uint64_t>(::getpid()), lock_dir);
+      lock = cl::DomainLock::acquire_any(static_cast<std::uint64_t>(::getpid()), lock_dir,
+                                         cl::DomainLock::kFirstAuto, last_domain);
       if (!lock) {
         std::cerr << "continuum-launch: every DDS domain in [" << cl::DomainLock::kFirstAuto << ", "
-                  << cl::DomainLock::kLastAuto << "] is locked by another launcher\n";
+                  << last_domain << "] is locked by another launcher\n";
         return cl::kExitFailure;
       }
     }

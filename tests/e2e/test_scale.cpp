@@ -1,0 +1,94 @@
+// Issue 13's scale test: a generated 100-agent team, every agent its own
+// process, flies a short plan in lockstep through the setpoint interface and
+// the discovery server (what docs/deploy.md advises for large teams). Every
+// agent must match, every constraint hold, every process exit 0, and nothing
+// of the run may be left running.
+#include <gtest/gtest.h>
+
+#include <dirent.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "run.hpp"
+
+using continuum::test::bin;
+using continuum::test::run;
+using nlohmann::json;
+
+namespace {
+
+// Live processes whose command line holds `needle` (this test's own excepted).
+std::vector<std::string> processes_with(const std::string& needle) {
+  std::vector<std::string> found;
+  DIR* proc = ::opendir("/proc");
+  if (!proc) return found;
+  const std::string self = std::to_string(::getpid());
+  while (const dirent* e = ::readdir(proc)) {
+    const std::string pid = e->d_name;
+    if (pid.find_first_not_of("0123456789") != std::string::npos || pid == self) continue;
+    std::ifstream in("/proc/" + pid + "/cmdline", std::ios::binary);
+    std::string cmd((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (char& c : cmd)
+      if (c == '\0') c = ' ';
+    if (cmd.find(needle) != std::string::npos) found.push_back(pid + ": " + cmd);
+  }
+  ::closedir(proc);
+  return found;
+}
+
+}  // namespace
+
+TEST(Scale, HundredAgentsInSetpointModeThroughTheDiscoveryServerHoldEveryConstraint) {
+  const auto dir = std::filesystem::temp_directory_path() /
+                   ("continuum-e2e-scale-" + std::to_string(::getpid()));
+  std::filesystem::create_directories(dir);
+  const std::string team = (dir / "team100.yaml").string();
+  const auto g = run({bin("continuum-team"), "generate", "--agents", "100", "--follower-mode",
+                      "global", "--spacing", "2", "-o", team});
+  ASSERT_EQ(g.status, 0) << g.err;
+  // A short plan: a 10 % contraction in 4 s (the generated plan's vertices
+  // would move faster than the team's delta allows in so short a segment).
+  const auto f =
+      run({bin("continuum-launch"), team, "--json", "--no-monitor-live", "--discovery-server",
+           "--timeout", "500", "--set", "vehicle.interface=setpoint", "--set",
+           "plan.waypoints=[{scale: 1.0}, {scale: 0.9, hold: 1.0}]", "--set",
+           "plan.segment_duration=4"},
+          600);
+  std::filesystem::remove_all(dir);
+  const std::string tail = f.err.substr(f.err.size() > 6000 ? f.err.size() - 6000 : 0);
+  EXPECT_EQ(f.status, 0) << tail;
+  const json j = json::parse(f.out, nullptr, false);
+  ASSERT_TRUE(j.is_object() && j.contains("monitor") && j.contains("startup")) << f.out << tail;
+
+  EXPECT_EQ(j["outcome"], "flight_ended");
+  ASSERT_TRUE(j["startup"]["all_matched_s"].is_number()) << j["startup"].dump(2);
+  std::printf("100 agents: every agent matched after %.2f s, %.3fx real time\n",
+              j["startup"]["all_matched_s"].get<double>(), j.value("real_time_factor", 0.0));
+  const json& mon = j["monitor"];
+  EXPECT_TRUE(mon["held"].get<bool>()) << mon["reason"];
+  for (const char* c : {"containment", "collision", "local_deviation", "global_deviation"})
+    EXPECT_TRUE(mon["constraints"][c]["held"].get<bool>()) << c << ": " << mon["constraints"][c];
+  EXPECT_GT(mon["samples"].get<int>(), 0);
+  EXPECT_EQ(mon["lost_agents"], json::object());
+  EXPECT_EQ(mon["agents"].size(), 100u);
+  int agents = 0;
+  for (const auto& [name, how] : j["processes"].items()) {
+    EXPECT_EQ(how, "exited with status 0") << name;
+    agents += name.rfind("agent ", 0) == 0;
+  }
+  EXPECT_EQ(agents, 100);
+  EXPECT_TRUE(j["processes"].contains("discovery"));
+  EXPECT_EQ(j["sim"]["vehicle_interface"], "setpoint");
+  EXPECT_EQ(j["sim"]["crashes"], json::array());
+
+  // Nothing of the run is left: no process on its domain.
+  ASSERT_TRUE(j["domain"].is_number());
+  const auto left = processes_with("--domain " + std::to_string(j["domain"].get<int>()) + " ");
+  EXPECT_TRUE(left.empty()) << left.size() << " left, e.g. " << left.front();
+}
