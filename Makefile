@@ -14,8 +14,8 @@ BUILD_DEB_PACKAGES := cmake g++ make pkg-config libfastrtps-dev libfastcdr-dev f
 # clang and its runtime build the YAML loader's libFuzzer target (tests/faults).
 DEB_PACKAGES := $(BUILD_DEB_PACKAGES) python3 python3-matplotlib python3-numpy docker-compose iproute2 \
   clang libclang-rt-14-dev
-# The container tests (make test-docker): Docker's daemon and client, and
-# debootstrap for the base images when no registry answers.
+# The container tests (make test, make test-docker): Docker's daemon and
+# client, and debootstrap for the base images when no registry answers.
 DOCKER_DEB_PACKAGES := docker.io debootstrap
 
 .PHONY: all deps deps-build build test test-docker demo bench format clean
@@ -44,13 +44,15 @@ $(BUILD)/CMakeCache.txt:
 build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j$(JOBS)
 
-# The container tests (ctest -L docker, docs/deploy.md) are not part of
-# `make test` yet: on a clean 2-core machine they take longer than the suite's
-# budget and the real-time kill case does not pass (docs/deploy.md says what
-# stands). `make test-docker` runs them on their own. The image built from
-# source (ctest -L image-from-source) is separate again.
+# The suite, then the container tests (ctest -L docker, docs/deploy.md): they
+# start their own Docker daemon when none runs, build the image from this
+# build's programs and fly the team in containers, serially, after the others
+# (the containers load the whole machine). The image built from source (ctest
+# -L image-from-source) takes longer than the suite's budget: run by hand.
 test: build
 	cd $(BUILD) && ctest --output-on-failure --timeout 600 -LE 'docker|image-from-source'
+	$(call install_missing,$(DOCKER_DEB_PACKAGES))
+	cd $(BUILD) && ctest --output-on-failure --timeout 900 -L docker
 
 test-docker: build
 	$(call install_missing,$(DOCKER_DEB_PACKAGES))

@@ -27,7 +27,8 @@ continuum_test(test_docker SOURCES test_docker.cpp ../e2e/run.cpp
   LIBS nlohmann_json::nlohmann_json LABELS docker SERIAL FIXTURES docker)
 target_compile_definitions(test_docker PRIVATE CONTINUUM_DOCKER_STATE="${state}"
   CONTINUUM_DOCKER_IMAGE="${image}")
-foreach(t continuum-launch continuum-sim continuum-agent continuum-monitor continuum-plan)
+foreach(t continuum-launch continuum-sim continuum-agent continuum-monitor continuum-plan
+    continuum-team)
   if(TARGET ${t})
     add_dependencies(test_docker ${t})
   endif()

@@ -205,18 +205,19 @@ TEST_F(Docker, PaperTeamFliesInContainersAsOnTheHost) {
   EXPECT_EQ(sim["sim_time_s"], h["sim"]["sim_time_s"]);
 }
 
-// A user's own team: a generated 12-agent config outside the image, mounted
-// read-only from the host.
+// A user's own team: a 12-agent config made by continuum-team outside the
+// image, mounted read-only from the host.
 TEST_F(Docker, MountedTwelveAgentTeamFlies) {
   const std::string cfg = (dir_ / "team12.yaml").string();
-  const RunResult gen =
-      run({"/usr/bin/python3", source("bench/discovery/make_team"), "12", "-o", cfg});
+  const RunResult gen = run({bin("continuum-team"), "generate", "--agents", "12", "-o", cfg});
   ASSERT_EQ(gen.status, 0) << gen.err;
   ::chmod(cfg.c_str(), 0644);
   // 15 containers on a shared 2-core host: a liveliness lease (wall clock)
   // four times the default, so that a loaded host's stall is not taken for a
-  // dead process. Lockstep: the flight itself does not change.
-  emit(cfg, {"--set", "faults.liveliness_lease=2.0"});
+  // dead process. Lockstep: the flight itself does not change. The setpoint
+  // interface (the autopilots in the simulator's container) flies it in a
+  // fraction of the motors interface's wall time.
+  emit(cfg, {"--set", "faults.liveliness_lease=2.0", "--set", "vehicle.interface=setpoint"});
   EXPECT_NE(slurp(file_).find(cfg + ":/opt/continuum/team/team12.yaml:ro"), std::string::npos);
   const RunResult r = up();
   ASSERT_EQ(r.status, 0) << r.out << r.err;

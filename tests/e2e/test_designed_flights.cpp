@@ -74,8 +74,9 @@ TEST(DesignedFlight, ComposedShearRotationScaleHoldsEveryConstraint) {
 
 // Experiment 2: the 12-agent team contracts, turns 45 degrees and passes a gap
 // 60 % of its reference width in the outdoor wind, with local followers. The
-// monitor judges every vehicle against the walls as well; the flight is
-// bit-for-bit repeatable (flown twice).
+// monitor judges every vehicle against the walls as well. Flown once: the
+// flight takes a minute of wall time here, and lockstep repeatability is the
+// twice-flown teams' test (TeamFlight, FiveAgentFlight).
 TEST(DesignedFlight, TwelveAgentsPassAGapInWindHoldingEveryConstraint) {
   const Designed d = design_and_fly("config/missions/gap_12.yaml");
   expect_every_constraint_held(d.flight);
@@ -88,12 +89,6 @@ TEST(DesignedFlight, TwelveAgentsPassAGapInWindHoldingEveryConstraint) {
   // Flyable: not the crawl of the 3 m lattice (0.025 m/s, 2004 s).
   EXPECT_GT(d.design.value("v_max_m_s", 0.0), 0.5);
   EXPECT_LT(d.design.value("duration_s", 1e9), 150.0);
-
-  const Designed again = design_and_fly("config/missions/gap_12.yaml");
-  ASSERT_TRUE(again.flight.contains("monitor"));
-  EXPECT_EQ(again.flight["monitor"]["constraints"], d.flight["monitor"]["constraints"]);
-  EXPECT_EQ(again.flight["agents"], d.flight["agents"]);
-  EXPECT_EQ(again.flight["sim_time_s"], d.flight["sim_time_s"]);
 }
 
 // The onboard guard acting in flight: the paper's team with vehicles whose
