@@ -29,11 +29,13 @@ double seconds(std::chrono::steady_clock::time_point t) {
 // --matched-file: the discovery benchmark's end point for this agent. Written
 // (to a temp name, then renamed, so a reader never sees half a file) once every
 // state reader a lockstep step waits for (in-neighbours, other leaders) has
-// matched; steady_clock is CLOCK_MONOTONIC, common to all processes of one machine, the unix time
-// compares across machines.
+// matched, and with --matched-needs-vehicle the simulator's link too; steady_clock is
+// CLOCK_MONOTONIC, common to all processes of one machine, the unix time compares across machines.
 void report_matched(std::stop_token stop, const continuum::agent::AgentNode& node, int id,
-                    const std::string& path, std::chrono::steady_clock::time_point started) {
-  while (!stop.stop_requested() && !node.in_neighbours_matched())
+                    const std::string& path, bool needs_vehicle,
+                    std::chrono::steady_clock::time_point started) {
+  while (!stop.stop_requested() &&
+         !(node.in_neighbours_matched() && (!needs_vehicle || node.vehicle_link_matched())))
     std::this_thread::sleep_for(std::chrono::milliseconds(2));
   if (stop.stop_requested()) return;
   const auto mono = std::chrono::steady_clock::now();
@@ -64,6 +66,7 @@ int main(int argc, char** argv) {
   int domain = 0;
   continuum::agent::AgentNodeOptions opt;
   std::string dds_profile, matched_file, security;
+  bool matched_needs_vehicle = false;
   app.add_option("--id", id, "this vehicle's agent id (from the config)")->required();
   app.add_option("--config", config, "team configuration (YAML)")
       ->required()
@@ -76,6 +79,9 @@ int main(int argc, char** argv) {
   app.add_option("--matched-file", matched_file,
                  "write a JSON line here once every in-neighbour's state topic is matched "
                  "(bench/discovery)");
+  app.add_flag("--matched-needs-vehicle", matched_needs_vehicle,
+               "write the --matched-file only once the simulator's link to this vehicle is "
+               "matched too (continuum-launch)");
   app.add_flag_callback(
       "--realtime", [&opt] { opt.time_mode = continuum::TimeMode::kRealtime; },
       "real time, with a continuum-sim --realtime: wait for no in-neighbour state, and "
@@ -128,7 +134,8 @@ int main(int argc, char** argv) {
     // Stopped and joined on every way out of this block, before the node goes.
     std::jthread matched;
     if (!matched_file.empty())
-      matched = std::jthread(report_matched, std::cref(node), id, matched_file, started);
+      matched = std::jthread(report_matched, std::cref(node), id, matched_file,
+                             matched_needs_vehicle, started);
     node.run(g_stop);
     const auto states = node.rejected_states();
     const auto& sensors = node.rejected_sensors();

@@ -93,9 +93,9 @@ TEST_F(MultiHost, FiveAgentFlightOverUdpMulticastDiscovery) {
 
 // DDS Security across the namespaces: authenticated, access-controlled and
 // encrypted over UDP (a PKI made by the launcher for the run; docs/security.md).
-// DISABLED_ in make test: a secured pair can still stay unmatched (it did here
-// in a full quiet run after the lease fix; docs/security.md, Known problems).
-TEST_F(MultiHost, DISABLED_FiveAgentSecuredFlightOverUdp) {
+// The launcher restarts a process whose secured pair never authenticates
+// (docs/security.md).
+TEST_F(MultiHost, FiveAgentSecuredFlightOverUdp) {
   TestNetwork net(roles(false), true);
   const json j = fly(net, false, {"--secure"});
   expect_held_with_traffic(j, net);

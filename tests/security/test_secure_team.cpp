@@ -188,16 +188,14 @@ json fly_with_intruders(const std::string& config, const std::vector<std::string
 
 // The paper's five-agent flight, secured: every constraint held, and the very
 // flight of the unsecured run although vehicle 1's commands were forged throughout.
-// DISABLED_ in make test for the unmatched pair of docs/security.md.
-TEST(SecureTeam, DISABLED_PaperFlightHoldsAndEqualsUnsecuredWhileIntrudersGetNothing) {
+TEST(SecureTeam, PaperFlightHoldsAndEqualsUnsecuredWhileIntrudersGetNothing) {
   const json j = fly_with_intruders("config/five_agent.yaml", {});
   EXPECT_TRUE(j["monitor"]["held"].get<bool>());
 }
 
 // Local mode: the followers fly on their in-neighbours' states, leader 1's
-// among them, forged all along; they keep flying on the real ones. DISABLED_ in
-// make test: 0 of 2 runs passed after the lease fix (docs/security.md).
-TEST(SecureTeam, DISABLED_FollowersFlyOnTheirRealInNeighboursWhileIntrudersForgeOne) {
+// among them, forged all along; they keep flying on the real ones.
+TEST(SecureTeam, FollowersFlyOnTheirRealInNeighboursWhileIntrudersForgeOne) {
   fly_with_intruders("config/five_agent_local_wind.yaml", {});
 }
 
@@ -220,7 +218,9 @@ TEST(SecureTeam, AnIdentityWritesOnlyItsOwnTopics) {
 
 // A monitor that joins a secured real-time flight, several times over, is
 // authenticated each time and receives every agent's states.
-// DISABLED_ in make test for the unmatched pair of docs/security.md.
+// DISABLED_ in make test: a secured participant that joins a running team
+// is authenticated by none of it in Fast DDS 2.9.1 here (0 of 3 joins, and by
+// hand; docs/security.md). Run it with --gtest_also_run_disabled_tests.
 TEST(SecureTeam, DISABLED_MonitorRejoiningARealTimeFlightIsServedEachTime) {
   TeamPki team;
   auto args = launch_args("config/five_agent.yaml");

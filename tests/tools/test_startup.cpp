@@ -191,3 +191,43 @@ TEST(StartupTimeout, GrowsWithTheTeamAndDoublesSecured) {
   o.secure = true;
   EXPECT_DOUBLE_EQ(cl::default_startup_timeout_s(o, 5), 130.0);
 }
+
+TEST(StuckRestarts, AnAgentUnmatchedPastTheLimitIsRestartedAndItsClockStartsAgain) {
+  cl::StartupState s = team(5);
+  set(s, {4}, AgentStage::kUp);
+  cl::StuckRestarts r({10.0, 3});
+  EXPECT_THAT(r.due(0.5, s), ::testing::IsEmpty());   // first seen up at 0.5 s
+  EXPECT_THAT(r.due(10.5, s), ::testing::IsEmpty());  // exactly the limit: not yet
+  EXPECT_THAT(r.due(10.6, s), ::testing::ElementsAre(4));
+  EXPECT_EQ(r.restarts(4), 1);
+  EXPECT_THAT(r.due(20.0, s), ::testing::IsEmpty());  // 9.4 s since the restart
+  EXPECT_THAT(r.due(20.7, s), ::testing::ElementsAre(4));
+  EXPECT_EQ(r.total(), 2);
+}
+
+TEST(StuckRestarts, MatchedNotStartedAndExitedProcessesAreLeftAlone) {
+  cl::StartupState s = team(4);
+  set(s, {2}, AgentStage::kNotStarted);
+  set(s, {3}, AgentStage::kExited, "exited with status 2");
+  cl::StuckRestarts r({1.0, 3});
+  r.due(0.0, s);
+  EXPECT_THAT(r.due(100.0, s), ::testing::IsEmpty());
+  // Not started: its clock starts when it is first up, not at the first call.
+  set(s, {2}, AgentStage::kUp);
+  EXPECT_THAT(r.due(100.5, s), ::testing::IsEmpty());
+  EXPECT_THAT(r.due(101.6, s), ::testing::ElementsAre(2));
+}
+
+TEST(StuckRestarts, TheMonitorComesLastAndEachProcessAtMostMaxRestartsTimes) {
+  cl::StartupState s = team(3);
+  set(s, {1, 3}, AgentStage::kUp);
+  s.monitor.stage = AgentStage::kUp;
+  cl::StuckRestarts r({2.0, 2});
+  r.due(0.0, s);
+  EXPECT_THAT(r.due(2.1, s), ::testing::ElementsAre(1, 3, 0));
+  EXPECT_THAT(r.due(4.2, s), ::testing::ElementsAre(1, 3, 0));
+  EXPECT_THAT(r.due(6.3, s), ::testing::IsEmpty());  // two each: none left
+  EXPECT_EQ(r.restarts(0), 2);
+  EXPECT_EQ(r.restarts(2), 0);
+  EXPECT_EQ(r.total(), 6);
+}

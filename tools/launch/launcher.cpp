@@ -334,8 +334,12 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
     // would stall it too): each flies on what it has and the link's DEADLINE
     // says when that is too old.
     if (opt.time_mode == TimeMode::kRealtime) agent.argv.push_back("--realtime");
+    // Matched with the simulator too: a vehicle the simulator cannot reach would
+    // hold a lockstep team at its first tick (and a secured pair that never
+    // authenticates is found here, docs/security.md).
     if (!files.matched_dir.empty())
-      agent.argv.insert(agent.argv.end(), {"--matched-file", matched_file(files, a.id)});
+      agent.argv.insert(agent.argv.end(),
+                        {"--matched-file", matched_file(files, a.id), "--matched-needs-vehicle"});
     out.push_back(std::move(agent));
   }
 

@@ -177,6 +177,8 @@ class Launcher {
     continuum::msg::MissionCommand cmd;
     std::vector<cl::Child*> dead_agents;
     std::string pki;  ///< secured: the team's PKI (the launcher is its operator)
+    std::vector<cl::SpawnOptions> commands;  ///< what spawn() started, in order
+    cl::StuckRestarts restarts;              ///< secured: unmatched processes restarted
   };
   void spawn(Run& r, int domain, const std::string& bin_dir, const std::string& dds_profile,
              const cl::Deployment& dep);
@@ -185,6 +187,8 @@ class Launcher {
   /// early) when a child exited or an interrupt came before the flight.
   bool pump_before_flight(Run& r, cl::Clock::duration timeout);
   cl::StartupState startup_state(const Run& r) const;
+  /// Restarts agent `id` (0: the monitor) with the command it was started with.
+  void restart(Run& r, int id);
   void supervise(Run& r);
   int tear_down(Run& r, const std::string& bin_dir);
 
@@ -287,8 +291,9 @@ void Launcher::spawn(Run& r, int domain, const std::string& bin_dir, const std::
   r.result.config_fingerprint = cfg_.fingerprint;
   r.pki = dep.pki;
 
-  const auto commands =
+  r.commands =
       cl::team_commands(opt_, cfg_, bin_dir, domain, dds_profile, r.files, monitor_live, dep);
+  const auto& commands = r.commands;
   r.started = cl::Clock::now();
   r.deadline = r.started + std::chrono::duration_cast<cl::Clock::duration>(
                                std::chrono::duration<double>(opt_.timeout_s));
@@ -345,6 +350,29 @@ cl::StartupState Launcher::startup_state(const Run& r) const {
   return s;
 }
 
+void Launcher::restart(Run& r, int id) {
+  std::size_t index = 0;
+  if (id != 0)
+    while (index < cfg_.agents.size() && cfg_.agents[index].id != id) ++index;
+  cl::Child*& slot = id == 0 ? r.monitor.front() : r.agents.at(index);
+  const std::string name = slot->name();
+  const cl::SpawnOptions* cmd = nullptr;
+  for (const auto& c : r.commands)
+    if (c.name == name) cmd = &c;
+  say(name + " has not matched what it waits for after " +
+      fmt_s(cl::StuckRestartOptions{}.after_s) + " s: restarting it (restart " +
+      std::to_string(r.restarts.restarts(id)) +
+      "; Fast DDS 2.9.1 can leave a secured pair unauthenticated for good, docs/security.md)");
+  stop({slot}, SIGTERM);
+  try {
+    slot = &team_.spawn(*cmd);
+  } catch (const cl::SpawnError& e) {
+    say(std::string("cannot restart ") + name + ": " + e.what() + "; tearing the team down");
+    r.outcome = cl::Outcome::kChildFailed;
+    r.ended_early = true;
+  }
+}
+
 // Waits until every agent has matched the teammates it waits for and the monitor the
 // team, reporting progress, then sends the MissionCommand.
 void Launcher::wait_until_ready(Run& r, int domain) {
@@ -371,6 +399,10 @@ void Launcher::wait_until_ready(Run& r, int domain) {
         break;
       }
       if (auto line = progress.update(t, s)) say(*line);
+      if (!r.pki.empty())
+        for (int id : r.restarts.due(t, s))
+          if (restart(r, id); r.ended_early) break;
+      if (r.ended_early) break;
       auto ev = team_.step(std::chrono::milliseconds(20), &signals_);
       if (std::any_of(ev.signals.begin(), ev.signals.end(), is_interrupt)) {
         say(progress.finish(elapsed_s(), startup_state(r)));
@@ -407,15 +439,32 @@ void Launcher::wait_until_ready(Run& r, int domain) {
       double match_wait_s = 10.0;
       if (const char* w = std::getenv("CONTINUUM_MISSION_MATCH_WAIT_S"))
         match_wait_s = std::atof(w);
-      const auto match_deadline =
-          cl::Clock::now() + std::chrono::duration_cast<cl::Clock::duration>(
-                                 std::chrono::duration<double>(match_wait_s));
-      // Pumping, not sleeping: a child blocked on a full stdout/stderr pipe
-      // sends nothing, and once its peers' leases expire on their side only,
-      // Fast DDS 2.9.1 never authenticates it again (docs/security.md).
-      while (static_cast<std::size_t>(r.writer->matched()) < expected &&
-             cl::Clock::now() < match_deadline)
-        if (!pump_before_flight(r, std::chrono::milliseconds(10))) return;
+      for (int attempt = 1;; ++attempt) {
+        const auto match_deadline =
+            cl::Clock::now() + std::chrono::duration_cast<cl::Clock::duration>(
+                                   std::chrono::duration<double>(match_wait_s));
+        // Pumping, not sleeping: a child blocked on a full stdout/stderr pipe
+        // sends nothing, and once its peers' leases expire on their side only,
+        // Fast DDS 2.9.1 never authenticates it again (docs/security.md).
+        while (static_cast<std::size_t>(r.writer->matched()) < expected &&
+               cl::Clock::now() < match_deadline)
+          if (!pump_before_flight(r, std::chrono::milliseconds(10))) return;
+        const auto matched = static_cast<std::size_t>(r.writer->matched());
+        // Secured, a reader missing is a pair that may never authenticate:
+        // a new participant of ours is authenticated afresh. Nothing was
+        // written yet, so nobody gets the command twice.
+        if (matched >= expected || r.pki.empty() || attempt > 3) break;
+        say("the MissionCommand reached " + std::to_string(matched) + " of " +
+            std::to_string(expected) + " readers after " + fmt_s(match_wait_s) +
+            " s: a new launcher participant (Fast DDS 2.9.1 can leave a secured pair "
+            "unauthenticated for good, docs/security.md)");
+        r.writer.reset();
+        r.participant.reset();
+        r.participant =
+            std::make_unique<cdds::Participant>(domain, "continuum-launch", operator_dir(r.pki));
+        r.writer = std::make_unique<MissionWriter>(*r.participant, cdds::topics::mission(),
+                                                   cdds::Qos::kLatched);
+      }
       if (opt_.time_mode == continuum::TimeMode::kRealtime)
         for (const auto& a : cfg_.agents)
           r.state_readers.push_back(std::make_unique<StateReader>(

@@ -119,4 +119,38 @@ nlohmann::json StartupProgress::json() const {
       {"all_up_s", j(all_up_s_)}, {"all_matched_s", j(all_matched_s_)}, {"ready_s", j(ready_s_)}};
 }
 
+StuckRestarts::Process& StuckRestarts::of(int id, double t_s) {
+  for (auto& p : p_)
+    if (p.id == id) return p;
+  return p_.emplace_back(Process{id, t_s, 0});
+}
+
+std::vector<int> StuckRestarts::due(double t_s, const StartupState& s) {
+  std::vector<int> out;
+  auto check = [&](const AgentStartup& a, int id) {
+    // A process not up yet has no clock: it starts when it is first seen up.
+    if (a.stage != AgentStage::kUp) return;
+    Process& p = of(id, t_s);
+    if (t_s - p.since_s <= opt_.after_s || p.restarts >= opt_.max_restarts) return;
+    ++p.restarts;
+    p.since_s = t_s;
+    out.push_back(id);
+  };
+  for (const auto& a : s.agents) check(a, a.id);
+  check(s.monitor, 0);
+  return out;
+}
+
+int StuckRestarts::restarts(int id) const {
+  for (const auto& p : p_)
+    if (p.id == id) return p.restarts;
+  return 0;
+}
+
+int StuckRestarts::total() const {
+  int n = 0;
+  for (const auto& p : p_) n += p.restarts;
+  return n;
+}
+
 }  // namespace continuum::launch

@@ -95,4 +95,37 @@ class StartupProgress {
   std::optional<double> all_up_s_, all_matched_s_, ready_s_;
 };
 
+/// When a secured team's startup restarts a process whose readers stay
+/// unmatched: Fast DDS 2.9.1 can leave a pair of secured participants that
+/// discovered each other unauthenticated for good (docs/security.md), and a
+/// new participant is authenticated afresh by everyone.
+struct StuckRestartOptions {
+  double after_s = 10.0;  ///< wall time since its (re)start with its readers still unmatched
+  int max_restarts = 3;   ///< per process
+};
+
+/// Which agents (by id) and the monitor (id 0) to restart. Pure: the launcher
+/// feeds it the startup state and the wall time (s since the first spawn).
+class StuckRestarts {
+ public:
+  explicit StuckRestarts(StuckRestartOptions opt = {}) : opt_(opt) {}
+  /// Processes that are up, unmatched, started more than after_s ago and have
+  /// restarts left, in config order, the monitor last. Each is taken as
+  /// restarted at t_s (its clock starts again).
+  std::vector<int> due(double t_s, const StartupState& s);
+  int restarts(int id) const;
+  int total() const;  ///< restarts of every process so far
+
+ private:
+  struct Process {
+    int id;
+    double since_s;  ///< (re)started, or first seen up
+    int restarts;
+  };
+  Process& of(int id, double t_s);
+
+  StuckRestartOptions opt_;
+  std::vector<Process> p_;
+};
+
 }  // namespace continuum::launch
