@@ -218,10 +218,7 @@ TEST(SecureTeam, AnIdentityWritesOnlyItsOwnTopics) {
 
 // A monitor that joins a secured real-time flight, several times over, is
 // authenticated each time and receives every agent's states.
-// DISABLED_ in make test: a secured participant that joins a running team
-// is authenticated by none of it in Fast DDS 2.9.1 here (0 of 3 joins, and by
-// hand; docs/security.md). Run it with --gtest_also_run_disabled_tests.
-TEST(SecureTeam, DISABLED_MonitorRejoiningARealTimeFlightIsServedEachTime) {
+TEST(SecureTeam, MonitorRejoiningARealTimeFlightIsServedEachTime) {
   TeamPki team;
   auto args = launch_args("config/five_agent.yaml");
   // This test is about authentication: a loaded machine must not land the
@@ -242,6 +239,9 @@ TEST(SecureTeam, DISABLED_MonitorRejoiningARealTimeFlightIsServedEachTime) {
                                  std::to_string(domain),
                                  "--security",
                                  team.identity("monitor"),
+                                 // The launched team's transports: UDP on loopback only.
+                                 "--dds-profile",
+                                 src("config/dds_localhost.xml"),
                                  "--no-live",
                                  "--json",
                                  "--no-truth",
