@@ -58,12 +58,20 @@ void expect_every_constraint_held(const json& j) {
 
 }  // namespace
 
+// Experiment 1, flown twice: a designed flight is bit-for-bit repeatable.
 TEST(DesignedFlight, PaperLocalFlightInWindHoldsEveryConstraint) {
   const Designed d = design_and_fly("config/missions/paper_local_wind.yaml");
   expect_every_constraint_held(d.flight);
   // The price: a larger formation (the paper's separation is 1.7276 m).
   EXPECT_GT(d.design.value("reference_separation_m", 0.0), 1.7276);
   EXPECT_GE(d.design.value("v_max_m_s", 0.0), 0.5);
+
+  const Designed again = design_and_fly("config/missions/paper_local_wind.yaml");
+  ASSERT_TRUE(again.flight.contains("monitor"));
+  EXPECT_EQ(again.design, d.design);
+  EXPECT_EQ(again.flight["monitor"]["constraints"], d.flight["monitor"]["constraints"]);
+  EXPECT_EQ(again.flight["agents"], d.flight["agents"]);
+  EXPECT_EQ(again.flight["sim_time_s"], d.flight["sim_time_s"]);
 }
 
 TEST(DesignedFlight, ComposedShearRotationScaleHoldsEveryConstraint) {
@@ -75,8 +83,8 @@ TEST(DesignedFlight, ComposedShearRotationScaleHoldsEveryConstraint) {
 // Experiment 2: the 12-agent team contracts, turns 45 degrees and passes a gap
 // 60 % of its reference width in the outdoor wind, with local followers. The
 // monitor judges every vehicle against the walls as well. Flown once: the
-// flight takes a minute of wall time here, and lockstep repeatability is the
-// twice-flown teams' test (TeamFlight, FiveAgentFlight).
+// flight takes a minute of wall time here, and experiment 1 shows a designed
+// flight repeats bit for bit.
 TEST(DesignedFlight, TwelveAgentsPassAGapInWindHoldingEveryConstraint) {
   const Designed d = design_and_fly("config/missions/gap_12.yaml");
   expect_every_constraint_held(d.flight);
