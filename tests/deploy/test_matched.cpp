@@ -40,13 +40,22 @@ class Matched : public ::testing::Test {
     fs::remove_all(dir);
   }
   std::string file(int id) const { return (dir / (std::to_string(id) + ".json")).string(); }
-  void start(int id) {
-    team->spawn({"agent " + std::to_string(id),
-                 {bin("continuum-agent"), "--id", std::to_string(id), "--config",
-                  source("config/five_agent.yaml"), "--set", "team.follower_mode=local", "--domain",
-                  std::to_string(lock->id()), "--dds-profile", source("config/dds_localhost.xml"),
-                  "--matched-file", file(id)},
-                 {}});
+  void start(int id, const std::vector<std::string>& extra = {}) {
+    std::vector<std::string> argv{bin("continuum-agent"),
+                                  "--id",
+                                  std::to_string(id),
+                                  "--config",
+                                  source("config/five_agent.yaml"),
+                                  "--set",
+                                  "team.follower_mode=local",
+                                  "--domain",
+                                  std::to_string(lock->id()),
+                                  "--dds-profile",
+                                  source("config/dds_localhost.xml"),
+                                  "--matched-file",
+                                  file(id)};
+    argv.insert(argv.end(), extra.begin(), extra.end());
+    team->spawn({"agent " + std::to_string(id), argv, {}});
   }
   /// Pumps the agents' output until the file exists or `limit` passes.
   bool wait_for(const std::string& f, std::chrono::milliseconds limit) {
@@ -89,6 +98,23 @@ TEST_F(Matched, FollowerReportsOnlyOnceEveryInNeighbourIsMatched) {
   // A leader has no in-neighbour; it reports once the other leaders matched.
   ASSERT_TRUE(wait_for(file(1), std::chrono::seconds(5)));
   EXPECT_EQ(read(file(1))["in_neighbour_readers"], 0);
+}
+
+// continuum-launch's agents: matched also needs the simulator's link to the
+// vehicle, so that a pair that never authenticates (docs/security.md) shows.
+TEST_F(Matched, WithNeedsVehicleAnAgentReportsOnlyOnceTheSimulatorIsThere) {
+  start(1, {"--matched-needs-vehicle"});
+  start(2);
+  start(3);
+  ASSERT_TRUE(wait_for(file(2), std::chrono::seconds(20)));  // the leaders matched each other
+  EXPECT_FALSE(wait_for(file(1), std::chrono::milliseconds(1500)));
+  team->spawn({"sim",
+               {bin("continuum-sim"), "--config", source("config/five_agent.yaml"), "--set",
+                "team.follower_mode=local", "--domain", std::to_string(lock->id()), "--dds-profile",
+                source("config/dds_localhost.xml")},
+               {}});
+  ASSERT_TRUE(wait_for(file(1), std::chrono::seconds(20)));
+  EXPECT_EQ(read(file(1))["id"], 1);
 }
 
 TEST(DdsProfileFlag, EveryProgramRefusesAMissingOrMalformedProfile) {
