@@ -180,10 +180,17 @@ TEST(TeamFaults, LeaderKilledTheTeamHoldsItsFormationAndLands) {
 // waiting for it, but its vehicle does not fall: its autopilot, without
 // setpoints, holds where it is for vehicle.setpoint_loss_hold and lands; the
 // flight ends once it has disarmed. Follower 4 falls back as with motors.
+// Killed before the plan moves anyone (it starts at 60 s here): a vehicle
+// holding mid-contraction may be where the plan takes a teammate, and where
+// it is depends on the wall time of the kill.
 TEST(TeamFaults, SetpointInterfaceAgentKilledItsAutopilotHoldsAndLands) {
-  ft::LiveRun l(
-      launch({"--set", "team.follower_mode=local", "--set", "vehicle.interface=setpoint"}));
-  wait_airborne(l, kSetpointSettle);
+  ft::LiveRun l(launch({"--set", "team.follower_mode=local", "--set", "vehicle.interface=setpoint",
+                        "--start-at", "60"}));
+  // The MissionCommand goes out at 0 s (sim); 1 s of wall time is 1-35 s
+  // simulated at this interface's speed: climbing or hovering, and landed
+  // (1 s hold, then the descent) long before the plan begins.
+  ASSERT_TRUE(l.wait_line("continuum-launch: domain ", 120.0)) << l.err();
+  std::this_thread::sleep_for(1000ms);
   const auto pid = l.child({"--id", "5"});
   ASSERT_TRUE(pid) << l.err();
   ASSERT_EQ(::kill(*pid, SIGKILL), 0);
@@ -206,12 +213,15 @@ TEST(TeamFaults, SetpointInterfaceAgentKilledItsAutopilotHoldsAndLands) {
   EXPECT_FALSE(mon["agents"]["5"]["crashed"].get<bool>()) << mon["agents"].dump(2);
   const json& f4 = mon["faults"]["agents"]["4"];
   ASSERT_FALSE(f4["first_fallback_s"].is_null()) << mon["faults"].dump(2);
-  const double fallback =
-      f4["first_fallback_s"].get<double>() - sim["lost_agents"]["5"].get<double>();
+  // Follower 4 needs its in-neighbours from the plan's start on: it falls back
+  // then, at once, as it does when one is lost mid-plan.
+  const double needed_at = std::max(sim["lost_agents"]["5"].get<double>(), 60.0);
+  const double fallback = f4["first_fallback_s"].get<double>() - needed_at;
   std::printf(
       "setpoint interface: agent 5 lost at t = %.4f s (sim), its vehicle landed by its "
-      "autopilot; follower 4 in fallback %.4f s later\n",
+      "autopilot; follower 4 in fallback %.4f s after the plan needed it\n",
       sim["lost_agents"]["5"].get<double>(), fallback);
+  EXPECT_GE(fallback, 0.0);
   EXPECT_LT(fallback, 0.25 + 0.05);
 }
 
