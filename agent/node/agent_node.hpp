@@ -78,6 +78,11 @@ class AgentNode {
   bool vehicle_link_matched() const {
     return (sensors_ ? sensors_->matched() : vehicle_->matched()) > 0;
   }
+  /// The MissionCommand has reached the flight stack: the vehicle is flying its plan.
+  bool mission_started() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return started_mission_;
+  }
   /// In-neighbour states rejected by check_state (never given to the stack).
   RejectCounts rejected_states() const;
   /// Mocap fixes, IMU samples and attitude estimates of the sensor frames rejected.

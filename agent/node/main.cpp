@@ -14,10 +14,15 @@
 #include "continuum/dds/grants.hpp"
 #include "continuum/dds/profile.hpp"
 #include "continuum/dds/security.hpp"
+#include "continuum/handshakes.hpp"
 
 namespace {
-std::atomic<bool> g_stop{false};
-void on_signal(int) { g_stop.store(true); }
+std::atomic<bool> g_stop{false};  // the node's stop: a signal, or a renewal
+std::atomic<bool> g_signalled{false};
+void on_signal(int) {
+  g_signalled.store(true);
+  g_stop.store(true);
+}
 
 double seconds(std::chrono::system_clock::time_point t) {
   return std::chrono::duration<double>(t.time_since_epoch()).count();
@@ -53,6 +58,33 @@ void report_matched(std::stop_token stop, const continuum::agent::AgentNode& nod
     if (ok && !ec) return;
   }
   std::fprintf(stderr, "continuum-agent %d: cannot write %s\n", id, path.c_str());
+}
+
+// Secured: while this vehicle waits for its team (in-neighbours, leaders, the
+// simulator's link) and a handshake Fast DDS 2.9.1 never completes has stalled
+// (docs/security.md), asks for a new participant by stopping the node.
+// Returns once the vehicle is served, the mission started, or it asked.
+void watch_handshakes(std::stop_token stop, const continuum::dds::Participant& participant,
+                      const continuum::agent::AgentNode& node, int id,
+                      continuum::ParticipantRenewal& renewal, std::atomic<bool>& renew) {
+  const double after_s = renewal.options().after_s;
+  while (!stop.stop_requested() && !g_stop.load() && !node.mission_started()) {
+    const bool needs_met = node.in_neighbours_matched() && node.vehicle_link_matched();
+    const auto stalled = participant.stalled_handshakes(after_s);
+    if (renewal.due(needs_met, stalled.size())) {
+      std::fprintf(stderr,
+                   "continuum-agent %d: not matched yet, and the DDS Security handshake with %s "
+                   "never completed: renewing this agent's participant (renewal %d of %d; Fast "
+                   "DDS 2.9.1, docs/security.md)\n",
+                   id, continuum::describe(stalled).c_str(), renewal.renewals(),
+                   renewal.options().max_renewals);
+      renew.store(true);
+      g_stop.store(true);
+      return;
+    }
+    if (renewal.served()) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
 }
 }  // namespace
 
@@ -127,59 +159,76 @@ int main(int argc, char** argv) {
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
+  continuum::ParticipantRenewal renewal(
+      {cfg.security.renew_after_s, security.empty() ? 0 : cfg.security.max_renewals});
   try {
-    continuum::dds::Participant participant(domain, "continuum-agent-" + std::to_string(id),
-                                            security);
-    continuum::agent::AgentNode node(participant, id, cfg, opt);
-    // Stopped and joined on every way out of this block, before the node goes.
-    std::jthread matched;
-    if (!matched_file.empty())
-      matched = std::jthread(report_matched, std::cref(node), id, matched_file,
-                             matched_needs_vehicle, started);
-    node.run(g_stop);
-    const auto states = node.rejected_states();
-    const auto& sensors = node.rejected_sensors();
-    if (!stats_file.empty()) {
-      nlohmann::json j;
-      j["id"] = id;
-      j["mode"] = continuum::to_string(node.stack().mode());
-      j["neighbor_waits_timed_out"] = node.neighbor_waits_timed_out();
-      j["mocap_gaps"] = node.stack().status().mocap_gaps;
-      j["stale_neighbor_events"] = node.stack().status().stale_neighbor_events;
-      for (std::size_t i = 0; i < continuum::kSampleRejectCount; ++i) {
-        const auto r = static_cast<continuum::SampleReject>(i);
-        j["rejected"]["neighbor_state"][continuum::to_string(r)] = states.count(r);
-        j["rejected"]["sensors"][continuum::to_string(r)] = sensors.count(r);
+    // One participant at a time; a renewal starts this vehicle's DDS side afresh.
+    for (;;) {
+      continuum::dds::Participant participant(domain, "continuum-agent-" + std::to_string(id),
+                                              security);
+      continuum::agent::AgentNode node(participant, id, cfg, opt);
+      // Stopped and joined on every way out of this block, before the node goes.
+      std::jthread matched;
+      if (!matched_file.empty())
+        matched = std::jthread(report_matched, std::cref(node), id, matched_file,
+                               matched_needs_vehicle, started);
+      std::atomic<bool> renew{false};
+      std::jthread watch;
+      if (renewal.options().after_s > 0.0 && renewal.renewals() < renewal.options().max_renewals &&
+          !renewal.served())
+        watch = std::jthread(watch_handshakes, std::cref(participant), std::cref(node), id,
+                             std::ref(renewal), std::ref(renew));
+      node.run(g_stop);
+      watch = {};
+      if (renew.load() && !g_signalled.load()) {
+        g_stop.store(false);
+        continue;
       }
-      j["deadlines_missed"]["sensors"] = node.sensor_deadlines_missed();
-      j["deadlines_missed"]["states"] = nlohmann::json::object();
-      for (const auto& [from, n] : node.state_deadlines_missed())
-        j["deadlines_missed"]["states"][std::to_string(from)] = n;
-      j["sim_lost"] = node.sim_lost();
-      j["neighbor_link"] = {{"offered", node.link_offered()}, {"lost", node.link_lost()}};
-      j["config_mismatch"] = node.config_mismatch() ? nlohmann::json(*node.config_mismatch())
-                                                    : nlohmann::json(nullptr);
-      std::ofstream out(stats_file);
-      out << j.dump(2) << "\n";
-      if (!out)
-        std::fprintf(stderr, "continuum-agent %d: cannot write %s\n", id, stats_file.c_str());
-    }
-    if (states.total() + sensors.total() > 0)
-      std::fprintf(stderr,
-                   "continuum-agent %d: rejected neighbour states: %s; sensor samples: %s\n", id,
-                   states.describe().c_str(), sensors.describe().c_str());
-    if (node.sim_lost()) {
-      std::fprintf(
-          stderr,
-          "continuum-agent %d: the simulator was lost (no sensor frame for %.3f s) in mode "
-          "%s at t = %.3f s: failsafe, exiting\n",
-          id, node.sim_silent_s(), continuum::to_string(node.stack().mode()),
-          node.stack().status().stamp_s);
-      return 3;
-    }
-    if (auto m = node.config_mismatch()) {
-      std::fprintf(stderr, "continuum-agent %d: %s\n", id, m->c_str());
-      return 2;
+      const auto states = node.rejected_states();
+      const auto& sensors = node.rejected_sensors();
+      if (!stats_file.empty()) {
+        nlohmann::json j;
+        j["id"] = id;
+        j["mode"] = continuum::to_string(node.stack().mode());
+        j["neighbor_waits_timed_out"] = node.neighbor_waits_timed_out();
+        j["mocap_gaps"] = node.stack().status().mocap_gaps;
+        j["stale_neighbor_events"] = node.stack().status().stale_neighbor_events;
+        for (std::size_t i = 0; i < continuum::kSampleRejectCount; ++i) {
+          const auto r = static_cast<continuum::SampleReject>(i);
+          j["rejected"]["neighbor_state"][continuum::to_string(r)] = states.count(r);
+          j["rejected"]["sensors"][continuum::to_string(r)] = sensors.count(r);
+        }
+        j["deadlines_missed"]["sensors"] = node.sensor_deadlines_missed();
+        j["deadlines_missed"]["states"] = nlohmann::json::object();
+        for (const auto& [from, n] : node.state_deadlines_missed())
+          j["deadlines_missed"]["states"][std::to_string(from)] = n;
+        j["sim_lost"] = node.sim_lost();
+        j["neighbor_link"] = {{"offered", node.link_offered()}, {"lost", node.link_lost()}};
+        j["config_mismatch"] = node.config_mismatch() ? nlohmann::json(*node.config_mismatch())
+                                                      : nlohmann::json(nullptr);
+        std::ofstream out(stats_file);
+        out << j.dump(2) << "\n";
+        if (!out)
+          std::fprintf(stderr, "continuum-agent %d: cannot write %s\n", id, stats_file.c_str());
+      }
+      if (states.total() + sensors.total() > 0)
+        std::fprintf(stderr,
+                     "continuum-agent %d: rejected neighbour states: %s; sensor samples: %s\n", id,
+                     states.describe().c_str(), sensors.describe().c_str());
+      if (node.sim_lost()) {
+        std::fprintf(
+            stderr,
+            "continuum-agent %d: the simulator was lost (no sensor frame for %.3f s) in mode "
+            "%s at t = %.3f s: failsafe, exiting\n",
+            id, node.sim_silent_s(), continuum::to_string(node.stack().mode()),
+            node.stack().status().stamp_s);
+        return 3;
+      }
+      if (auto m = node.config_mismatch()) {
+        std::fprintf(stderr, "continuum-agent %d: %s\n", id, m->c_str());
+        return 2;
+      }
+      break;
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "continuum-agent %d: %s\n", id, e.what());

@@ -531,7 +531,8 @@ VehicleInterfaceParams parse_vehicle_interface(const yaml::Node& n) {
 
 SecurityParams parse_security(const yaml::Node& n) {
   n.expect_map();
-  n.allow_keys({"enabled", "pki", "protection", "domains", "validity_days", "organization"});
+  n.allow_keys({"enabled", "pki", "protection", "domains", "validity_days", "organization",
+                "renew_after", "max_renewals"});
   SecurityParams p;
   p.enabled = n.get<bool>("enabled", p.enabled);
   p.pki = n.get<std::string>("pki", p.pki);
@@ -552,6 +553,16 @@ SecurityParams parse_security(const yaml::Node& n) {
     if (p.domain_min < 0 || p.domain_max > 232 || p.domain_min > p.domain_max)
       c->fail("expected 0 <= min <= max <= 232, found [" + std::to_string(p.domain_min) + ", " +
               std::to_string(p.domain_max) + "]");
+  }
+  if (auto c = n.optional("renew_after")) {
+    p.renew_after_s = c->as<double>();
+    if (!(p.renew_after_s >= 0.0) || p.renew_after_s > 3600.0)
+      c->fail("must be a number of seconds in [0, 3600] (0: never), found " + c->raw().Scalar());
+  }
+  if (auto c = n.optional("max_renewals")) {
+    p.max_renewals = c->as<int>();
+    if (p.max_renewals < 0 || p.max_renewals > 100)
+      c->fail("must be an integer in [0, 100], found " + c->raw().Scalar());
   }
   if (auto c = n.optional("validity_days")) {
     p.validity_days = c->as<double>();

@@ -15,10 +15,6 @@
 
 namespace continuum::dds {
 
-namespace {
-
-/// The DDS Security plugins and this identity's files, as Fast DDS reads them:
-/// every value a file:/// URI of an absolute path.
 void add_security(fdds::DomainParticipantQos& qos, const IdentityFiles& f) {
   auto& props = qos.properties().properties();
   auto uri = [](const std::string& path) { return "file://" + path; };
@@ -34,6 +30,8 @@ void add_security(fdds::DomainParticipantQos& qos, const IdentityFiles& f) {
   props.emplace_back("dds.sec.crypto.plugin", "builtin.AES-GCM-GMAC");
 }
 
+namespace {
+
 std::string& trace_name() {
   static std::string name;
   return name;
@@ -45,30 +43,65 @@ std::string prefix_of(const eprosima::fastrtps::rtps::GUID_t& guid) {
   return os.str();
 }
 
-/// Participant-level discovery and authentication events, for trace().
-class Tracer : public fdds::DomainParticipantListener {
+double steady_s() {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count();
+}
+
+}  // namespace
+
+/// Participant-level discovery and authentication events: traced on request,
+/// and, secured, each peer's handshake recorded (Participant::stalled_handshakes).
+class Participant::Listener : public fdds::DomainParticipantListener {
  public:
+  explicit Listener(bool secured) : secured_(secured) {}
+
   void on_participant_discovery(
       fdds::DomainParticipant*,
       eprosima::fastrtps::rtps::ParticipantDiscoveryInfo&& info) override {
     using I = eprosima::fastrtps::rtps::ParticipantDiscoveryInfo;
+    const std::string guid = prefix_of(info.info.m_guid);
+    const std::string name = info.info.m_participantName.to_string();
+    if (secured_) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (info.status == I::DISCOVERED_PARTICIPANT)
+        handshakes_.discovered(guid, name, steady_s());
+      else if (info.status == I::REMOVED_PARTICIPANT || info.status == I::DROPPED_PARTICIPANT)
+        handshakes_.removed(guid);
+    }
+    if (!trace_enabled()) return;
     const char* what = info.status == I::DISCOVERED_PARTICIPANT    ? "discovered"
                        : info.status == I::CHANGED_QOS_PARTICIPANT ? "changed"
                        : info.status == I::REMOVED_PARTICIPANT     ? "removed"
                                                                    : "dropped";
-    trace(std::string(what) + " participant " + info.info.m_participantName.to_string() + " " +
-          prefix_of(info.info.m_guid));
+    trace(std::string(what) + " participant " + name + " " + guid);
   }
   void onParticipantAuthentication(
       fdds::DomainParticipant*,
       eprosima::fastrtps::rtps::ParticipantAuthenticationInfo&& info) override {
     using I = eprosima::fastrtps::rtps::ParticipantAuthenticationInfo;
-    trace(std::string(info.status == I::AUTHORIZED_PARTICIPANT ? "authorized" : "UNAUTHORIZED") +
-          " participant " + prefix_of(info.guid));
+    const bool ok = info.status == I::AUTHORIZED_PARTICIPANT;
+    const std::string guid = prefix_of(info.guid);
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (ok)
+        handshakes_.authorized(guid);
+      else
+        handshakes_.refused(guid);
+    }
+    if (trace_enabled())
+      trace(std::string(ok ? "authorized" : "UNAUTHORIZED") + " participant " + guid);
   }
-};
 
-}  // namespace
+  std::vector<Handshakes::Stalled> stalled(double after_s) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return handshakes_.stalled(steady_s(), after_s);
+  }
+
+ private:
+  const bool secured_;
+  std::mutex mutex_;
+  Handshakes handshakes_;
+};
 
 bool trace_enabled() {
   static const bool on = std::getenv("CONTINUUM_DDS_TRACE") != nullptr;
@@ -83,7 +116,7 @@ void trace(const std::string& what) {
 }
 
 Participant::Participant(int domain_id, const std::string& name, const std::string& security_dir)
-    : domain_id_(domain_id) {
+    : domain_id_(domain_id), secured_(!security_dir.empty()) {
   if (domain_id < 0 || domain_id > 232)
     throw DdsError("DDS domain id " + std::to_string(domain_id) + " out of range 0..232");
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -103,9 +136,9 @@ Participant::Participant(int domain_id, const std::string& name, const std::stri
     const double profile_s = static_cast<double>(lease.to_ns()) * 1e-9;
     if (const double s = participant_lease_s(profile_s, true); s > profile_s) lease = duration(s);
   }
+  if (secured_ || trace_enabled()) listener_ = std::make_unique<Listener>(secured_);
   if (trace_enabled()) {
     trace_name() = name;
-    tracer_ = std::make_unique<Tracer>();
     // Fast DDS's warnings only on request: under security they come by the
     // thousand per second while keys are exchanged ("No key material yet").
     if (std::string(std::getenv("CONTINUUM_DDS_TRACE")) == "fastdds") {
@@ -116,7 +149,7 @@ Participant::Participant(int domain_id, const std::string& name, const std::stri
     }
   }
   participant_ =
-      factory->create_participant(domain_id, qos, tracer_.get(), fdds::StatusMask::none());
+      factory->create_participant(domain_id, qos, listener_.get(), fdds::StatusMask::none());
   if (trace_enabled())
     trace("participant " +
           prefix_of(participant_ ? participant_->guid() : eprosima::fastrtps::rtps::GUID_t()));
@@ -135,6 +168,11 @@ Participant::~Participant() {
   // Writers and readers are owned (and deleted) by their RAII wrappers first.
   participant_->delete_contained_entities();
   fdds::DomainParticipantFactory::get_instance()->delete_participant(participant_);
+}
+
+std::vector<Handshakes::Stalled> Participant::stalled_handshakes(double after_s) const {
+  if (!secured_ || !listener_) return {};
+  return listener_->stalled(after_s);
 }
 
 eprosima::fastrtps::Duration_t duration(double s) {

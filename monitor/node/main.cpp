@@ -19,6 +19,7 @@
 #include "continuum/dds/grants.hpp"
 #include "continuum/dds/profile.hpp"
 #include "continuum/dds/security.hpp"
+#include "continuum/handshakes.hpp"
 #include "continuum/monitor/session.hpp"
 #include "monitor_node.hpp"
 
@@ -173,7 +174,23 @@ int main(int argc, char** argv) {
   bool interrupted = false, timed_out = false;
   std::uint64_t samples_lost = 0;  // by the DDS writers, before this monitor had them
   try {
-    cm::MonitorNode node(domain, session->evaluator().ids(), !no_truth, cfg, security);
+    auto make_node = [&] {
+      return std::make_unique<cm::MonitorNode>(domain, session->evaluator().ids(), !no_truth, cfg,
+                                               security);
+    };
+    auto node = make_node();
+    auto drain = [&](std::chrono::milliseconds timeout) {
+      cm::Inbox in = node->take(timeout);
+      for (const auto& m : in.missions) session->on_mission(m);
+      for (const auto& t : in.truths) session->on_truth(t);
+      for (const auto& s : in.states) session->on_state(s);
+      for (int id : node->take_lost()) session->on_agent_lost(id);
+      for (const auto& [id, n] : node->take_deadline_misses()) session->on_state_deadline(id, n);
+    };
+    // Secured: a handshake Fast DDS 2.9.1 never completes (docs/security.md)
+    // is worked around with a new participant, while the monitor still waits.
+    continuum::ParticipantRenewal renewal(
+        {cfg.security.renew_after_s, security.empty() ? 0 : cfg.security.max_renewals});
     using clock = std::chrono::steady_clock;
     const auto start = clock::now();
     auto last_draw = start - live_period;
@@ -182,14 +199,31 @@ int main(int argc, char** argv) {
     bool ready_written = ready_file.empty();
     auto last_wait_note = start;
     while (true) {
-      if (!ready_written && node.all_matched()) {
+      if (renewal.options().after_s > 0.0) {
+        const auto stalled = node->stalled_handshakes(renewal.options().after_s);
+        if (renewal.due(node->all_matched(), stalled.size())) {
+          std::fprintf(stderr,
+                       "continuum-monitor: not matched yet, and the DDS Security handshake with "
+                       "%s never completed: renewing this monitor's participant (renewal %d of "
+                       "%d; Fast DDS 2.9.1, docs/security.md)\n",
+                       continuum::describe(stalled).c_str(), renewal.renewals(),
+                       renewal.options().max_renewals);
+          drain(std::chrono::milliseconds(0));  // what the old participant still holds
+          samples_lost += node->samples_lost();
+          node.reset();  // its participant goes first: one per process
+          node = make_node();
+          session->on_stream_restart();
+          last_wait_note = clock::now();
+        }
+      }
+      if (!ready_written && node->all_matched()) {
         std::ofstream(ready_file) << "ready\n";
         ready_written = true;
       }
       if (!ready_written && clock::now() - last_wait_note >= std::chrono::seconds(10)) {
         // What discovery has not delivered, so a stalled start says where.
         last_wait_note = clock::now();
-        const auto missing = node.unmatched();
+        const auto missing = node->unmatched();
         std::string list;
         for (std::size_t i = 0; i < missing.size() && i < 12; ++i)
           list += (i ? ", " : "") + missing[i];
@@ -197,12 +231,7 @@ int main(int argc, char** argv) {
         if (!missing.empty())
           std::fprintf(stderr, "continuum-monitor: not matched yet: %s\n", list.c_str());
       }
-      cm::Inbox in = node.take(std::chrono::milliseconds(50));
-      for (const auto& m : in.missions) session->on_mission(m);
-      for (const auto& t : in.truths) session->on_truth(t);
-      for (const auto& s : in.states) session->on_state(s);
-      for (int id : node.take_lost()) session->on_agent_lost(id);
-      for (const auto& [id, n] : node.take_deadline_misses()) session->on_state_deadline(id, n);
+      drain(std::chrono::milliseconds(50));
       session->process();
       const auto now = clock::now();
       if (session->bad_input()) break;
@@ -227,7 +256,7 @@ int main(int argc, char** argv) {
         drawn_lines = lines.size();
       }
     }
-    samples_lost = node.samples_lost();
+    samples_lost += node->samples_lost();
     if (show_live) {
       const auto lines = session->live_view(colour, layout_of(live_fd, tty, live_rows));
       // A terminal keeps a blank line below the last frame, as a pipe does.

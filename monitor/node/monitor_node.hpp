@@ -59,6 +59,12 @@ class MonitorNode {
   /// ground truth" (for the monitor's wait message).
   std::vector<std::string> unmatched() const;
 
+  /// Secured: peers whose handshake has been pending longer than `after_s`
+  /// (dds::Participant::stalled_handshakes).
+  std::vector<Handshakes::Stalled> stalled_handshakes(double after_s) const {
+    return participant_.stalled_handshakes(after_s);
+  }
+
   /// Samples the writers of states and ground truth dropped before this
   /// monitor had them (it was more than their history behind).
   std::uint64_t samples_lost() const;

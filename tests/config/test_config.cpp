@@ -233,6 +233,26 @@ TEST(TeamConfig, OverrideThatBreaksARuleNamesTheOverride) {
   EXPECT_THROW(load_team_config(kFiveAgent, {"noequals"}), ConfigError);
 }
 
+TEST(TeamConfig, SecurityRenewalDefaultsAndLimits) {
+  const TeamConfig d = load_team_config(kFiveAgent);
+  EXPECT_DOUBLE_EQ(d.security.renew_after_s, 5.0);
+  EXPECT_EQ(d.security.max_renewals, 3);
+  const TeamConfig off =
+      load_team_config(kFiveAgent, {"security.renew_after=0", "security.max_renewals=1"});
+  EXPECT_DOUBLE_EQ(off.security.renew_after_s, 0.0);
+  EXPECT_EQ(off.security.max_renewals, 1);
+  for (const char* bad : {"security.renew_after=-1", "security.renew_after=4000",
+                          "security.max_renewals=-1", "security.max_renewals=1.5"}) {
+    try {
+      load_team_config(kFiveAgent, {bad});
+      ADD_FAILURE() << "accepted " << bad;
+    } catch (const ConfigError& e) {
+      const std::string key = std::string(bad).substr(0, std::string(bad).find('='));
+      EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(TeamConfig, OverrideReachesListElements) {
   const TeamConfig c = load_team_config(kFiveAgent, {"plan.waypoints.1.scale=0.9"});
   EXPECT_NEAR((c.plan.waypoints[1].leaders.at(1) - c.plan.waypoints[1].leaders.at(2)).norm(),

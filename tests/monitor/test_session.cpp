@@ -123,6 +123,22 @@ TEST(Session, InterruptedIsIncompleteAndAForeignConfigurationIsBadInput) {
   }
 }
 
+// After a gap in the stream (a renewed participant) the clock starts again
+// from the next state; without the restart every later state reads as future.
+TEST(Session, AfterAStreamRestartTheNextStateSetsTheClock) {
+  cm::Session s(cm::testing::team_config(), {});
+  using R = continuum::SampleReject;
+  const Vec3 p(0.0, 0.0, 1.5);
+  s.on_state(cm::testing::state(1, 60, 1.0, p, p));
+  s.on_state(cm::testing::state(1, 480, 8.0, p, p));  // 7 s later: the receiver's clock says 1 s
+  EXPECT_EQ(s.rejected().count(R::kFuture), 1u);
+  s.on_stream_restart();
+  s.on_state(cm::testing::state(1, 480, 8.0, p, p));
+  s.on_state(cm::testing::state(2, 481, 8.02, p, p));
+  EXPECT_EQ(s.rejected().count(R::kFuture), 1u);
+  EXPECT_EQ(s.rejected().total(), 1u);
+}
+
 // Hostile and broken states are rejected per reason and never judged: the
 // flight below holds only because none of them reaches the evaluator (agent
 // 1's position claimed on agent 2's topic would put it 30 m off its plan).

@@ -6,16 +6,23 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 
+#include <fastdds/rtps/transport/test_UDPv4TransportDescriptor.h>
+#include <fastrtps/utils/IPLocator.h>
+#include <fastdds/dds/domain/DomainParticipantFactory.hpp>
+
 #include <atomic>
 #include <fstream>
 #include <functional>
+#include <iostream>
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <thread>
 
 #include "../e2e/run.hpp"
 #include "../faults/live_run.hpp"
+#include "continuum/dds/alive.hpp"
 #include "continuum/dds/dds.hpp"
+#include "continuum/dds/profile.hpp"
 #include "continuum/dds/security.hpp"
 #include "continuum/dds/topics.hpp"
 #include "continuumPubSubTypes.h"
@@ -32,6 +39,7 @@ using continuum::security_test::TeamPki;
 using continuum::test::run;
 using nlohmann::json;
 using ::testing::HasSubstr;
+using ::testing::Not;
 
 namespace {
 
@@ -145,6 +153,40 @@ class Intruder {
   std::jthread forger_;
 };
 
+/// A participant of the team (a valid identity) whose unicast messages never
+/// leave: its SPDP announcements (multicast on loopback) are heard, its
+/// handshake messages are not, so every peer's handshake with it stays
+/// pending for as long as it lives: the stall Fast DDS 2.9.1 leaves some pairs
+/// in (docs/security.md), made to order.
+class MutePeer {
+ public:
+  MutePeer(int domain, const std::string& name, const std::string& identity_dir) {
+    namespace f = eprosima::fastdds::dds;
+    auto* factory = f::DomainParticipantFactory::get_instance();
+    f::DomainParticipantQos qos;
+    factory->get_default_participant_qos(qos);
+    qos.name(name);
+    auto udp = std::make_shared<eprosima::fastdds::rtps::test_UDPv4TransportDescriptor>();
+    udp->interfaceWhiteList.push_back("127.0.0.1");
+    udp->locator_filter_ = [](const eprosima::fastdds::rtps::Locator& to) {
+      return !eprosima::fastrtps::rtps::IPLocator::isMulticast(to);  // true: dropped
+    };
+    qos.transport().use_builtin_transports = false;
+    qos.transport().user_transports = {udp};
+    cdds::add_security(qos, cdds::identity_files(identity_dir));
+    p_ = factory->create_participant(domain, qos);
+    if (!p_) throw std::runtime_error("cannot create the mute peer");
+  }
+  ~MutePeer() {
+    eprosima::fastdds::dds::DomainParticipantFactory::get_instance()->delete_participant(p_);
+  }
+  MutePeer(const MutePeer&) = delete;
+  MutePeer& operator=(const MutePeer&) = delete;
+
+ private:
+  eprosima::fastdds::dds::DomainParticipant* p_ = nullptr;
+};
+
 std::vector<std::string> launch_args(const std::string& config) {
   return {bin("continuum-launch"), src(config), "--json", "--no-monitor-live"};
 }
@@ -216,13 +258,112 @@ TEST(SecureTeam, AnIdentityWritesOnlyItsOwnTopics) {
                cdds::DdsError);
 }
 
+// What a secured participant takes for a stalled handshake: a peer it heard
+// and never authenticated, not one authenticated nor one refused (another CA),
+// nor one without security.
+TEST(SecureTeam, AStalledHandshakeIsTheOnlyOneReported) {
+  TeamPki team;
+  TeamPki others;  // another CA
+  ASSERT_EQ(cdds::use_profile_file(src("config/dds_localhost.xml")), "");
+  auto lock = continuum::launch::DomainLock::acquire_any(static_cast<std::uint64_t>(::getpid()));
+  ASSERT_TRUE(lock);
+  const int d = lock->id();
+  cdds::Participant observer(d, "observer", team.identity("monitor"));
+  cdds::Participant good(d, "good", team.identity("sim"));
+  cdds::Participant foreign(d, "foreign", others.identity("sim"));
+  cdds::Participant unsecured(d, "unsecured");
+  MutePeer mute(d, "mute", team.identity("agent1"));
+  EXPECT_TRUE(cdds::Participant(d, "plain").stalled_handshakes(0.0).empty());  // not secured
+  // Normal handshakes take about a second here; a stalled one never ends.
+  std::vector<continuum::Handshakes::Stalled> stalled;
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  do {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    stalled = observer.stalled_handshakes(3.0);
+  } while (stalled.empty() && std::chrono::steady_clock::now() < end);
+  std::this_thread::sleep_for(std::chrono::seconds(1));  // whatever else would stall by now
+  stalled = observer.stalled_handshakes(3.0);
+  ASSERT_EQ(stalled.size(), 1u) << continuum::describe(stalled);
+  EXPECT_EQ(stalled[0].name, "mute");
+  EXPECT_GT(stalled[0].pending_s, 3.0);
+  // Every secured peer that heard it sees it stalled.
+  const auto seen_by_good = good.stalled_handshakes(3.0);
+  ASSERT_EQ(seen_by_good.size(), 1u) << continuum::describe(seen_by_good);
+  EXPECT_EQ(seen_by_good[0].name, "mute");
+}
+
+// A monitor waiting for its team while a handshake stalls renews its
+// participant, once the handshake has been pending security.renew_after, and
+// the renewed monitor is served: it judges the whole flight.
+TEST(SecureTeam, AMonitorWaitingBesideAStalledHandshakeRenewsAndIsServed) {
+  TeamPki team;
+  ASSERT_EQ(cdds::use_profile_file(src("config/dds_localhost.xml")), "");
+  auto lock = continuum::launch::DomainLock::acquire_any(static_cast<std::uint64_t>(::getpid()));
+  ASSERT_TRUE(lock);
+  const std::string d = std::to_string(lock->id());
+  auto mute = std::make_unique<MutePeer>(lock->id(), "mute", team.identity("agent1"));
+  LiveRun mon({bin("continuum-monitor"), "--config", src("config/five_agent.yaml"), "--domain", d,
+               "--security", team.identity("monitor"), "--dds-profile",
+               src("config/dds_localhost.xml"), "--no-live", "--json", "--timeout", "200", "--set",
+               "security.renew_after=2"});
+  ASSERT_TRUE(mon.wait_line("renewing this monitor's participant (renewal 1 of 3", 30))
+      << mon.err();
+  EXPECT_THAT(mon.err(), HasSubstr("the DDS Security handshake with mute (pending 2."));
+  mute.reset();  // the renewed participant has nothing stalled to renew for
+  // The team on that domain; the test holds its lock, the launcher takes one
+  // in a directory of its own.
+  continuum::launch::TempDir locks("continuum-locks");
+  ::setenv("CONTINUUM_DOMAIN_LOCK_DIR", locks.path().c_str(), 1);
+  auto args = launch_args("config/five_agent.yaml");
+  // The same config as the monitor's: the fingerprint covers every key.
+  args.insert(args.end(), {"--secure", "--pki", team.made.dir, "--domain", d, "--set",
+                           "security.renew_after=2"});
+  const auto r = run(args, 300);
+  ::unsetenv("CONTINUUM_DOMAIN_LOCK_DIR");
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(mon.finish(60), 0) << mon.err();
+  EXPECT_THAT(mon.err(), Not(HasSubstr("renewal 2 of")));
+  const json j = json::parse(mon.out());
+  EXPECT_TRUE(j["held"].get<bool>()) << j.dump(2);
+  for (const auto& [id, a] : j["agents"].items())
+    EXPECT_FALSE(a["last_mode"].is_null()) << "no state of agent " << id;
+}
+
+// The same rule onboard: an agent waiting for its in-neighbours and the
+// simulator while a handshake stalls renews its participant, and the renewed
+// one is authenticated (a teammate's watch of its token matches it).
+TEST(SecureTeam, AnAgentWaitingBesideAStalledHandshakeRenewsItsParticipant) {
+  TeamPki team;
+  ASSERT_EQ(cdds::use_profile_file(src("config/dds_localhost.xml")), "");
+  auto lock = continuum::launch::DomainLock::acquire_any(static_cast<std::uint64_t>(::getpid()));
+  ASSERT_TRUE(lock);
+  const int d = lock->id();
+  auto mute = std::make_unique<MutePeer>(d, "mute", team.identity("sim"));
+  LiveRun agent({bin("continuum-agent"), "--id", "4", "--config", src("config/five_agent.yaml"),
+                 "--domain", std::to_string(d), "--security", team.identity("agent4"),
+                 "--dds-profile", src("config/dds_localhost.xml"), "--set",
+                 "security.renew_after=2"});
+  ASSERT_TRUE(agent.wait_line("renewing this agent's participant (renewal 1 of 3", 30))
+      << agent.err();
+  EXPECT_THAT(agent.err(), HasSubstr("the DDS Security handshake with mute (pending 2."));
+  mute.reset();
+  cdds::Participant sim(d, "sim", team.identity("sim"));
+  cdds::AliveWatch watch(sim, topics::alive(4), 0.5, [](bool) {});
+  const auto end = std::chrono::steady_clock::now() + std::chrono::seconds(20);
+  while (watch.matched() < 1 && std::chrono::steady_clock::now() < end)
+    std::this_thread::sleep_for(std::chrono::milliseconds(50));
+  EXPECT_EQ(watch.matched(), 1) << agent.err();
+  ::kill(agent.pid(), SIGINT);
+  EXPECT_EQ(agent.finish(30), 0) << agent.err();
+  EXPECT_THAT(agent.err(), Not(HasSubstr("renewal 2 of")));
+}
+
 // A monitor that joins a secured real-time flight, several times over, is
-// authenticated each time and receives every agent's states.
-// DISABLED_ in make test: a monitor joined by hand meets the secured pair that
-// never authenticates (docs/security.md) about once in twelve joins, and only
-// the launcher's own processes are restarted for it. Run it with
-// --gtest_also_run_disabled_tests.
-TEST(SecureTeam, DISABLED_MonitorRejoiningARealTimeFlightIsServedEachTime) {
+// authenticated each time and receives every agent's states. About one join
+// in twelve meets the pair Fast DDS 2.9.1 never authenticates
+// (docs/security.md): that monitor renews its participant after
+// security.renew_after (5 s) and is served within the join's 12 s.
+TEST(SecureTeam, MonitorRejoiningARealTimeFlightIsServedEachTime) {
   TeamPki team;
   auto args = launch_args("config/five_agent.yaml");
   // This test is about authentication: a loaded machine must not land the
@@ -236,26 +377,19 @@ TEST(SecureTeam, DISABLED_MonitorRejoiningARealTimeFlightIsServedEachTime) {
   ASSERT_TRUE(flight.wait_line("continuum-launch: domain ", 60)) << flight.err();
   const int domain = launched_domain(flight);
   for (int k = 0; k < 3; ++k) {
-    std::vector<std::string> mon{bin("continuum-monitor"),
-                                 "--config",
-                                 src("config/five_agent.yaml"),
-                                 "--domain",
-                                 std::to_string(domain),
-                                 "--security",
-                                 team.identity("monitor"),
+    std::vector<std::string> mon{bin("continuum-monitor"), "--config",
+                                 src("config/five_agent.yaml"), "--domain", std::to_string(domain),
+                                 "--security", team.identity("monitor"),
                                  // The launched team's transports: UDP on loopback only.
-                                 "--dds-profile",
-                                 src("config/dds_localhost.xml"),
-                                 "--no-live",
-                                 "--json",
-                                 "--no-truth",
-                                 "--timeout",
-                                 "12"};
+                                 "--dds-profile", src("config/dds_localhost.xml"), "--no-live",
+                                 "--json", "--no-truth", "--timeout", "12"};
     for (const auto& s : sets) mon.insert(mon.end(), {"--set", s});
     // 12 s per join: on a loaded machine a lost handshake message costs
     // seconds (resent after 0.5 s, then 1, 2, 4 s; docs/security.md).
     const auto r = run(mon, 40);
     ASSERT_FALSE(r.out.empty()) << "rejoin " << k << ": " << r.err;
+    if (r.err.find("renewing this monitor's participant") != std::string::npos)
+      std::cout << "rejoin " << k << " renewed its participant: " << r.err;
     const json j = json::parse(r.out);
     EXPECT_GT(j["samples_seen"].get<long>(), 0) << "rejoin " << k;
     for (const auto& [id, a] : j["agents"].items())

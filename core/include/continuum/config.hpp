@@ -85,6 +85,11 @@ struct SecurityParams {
   int domain_max = 232;
   double validity_days = 365.0;  ///< key validity_days: lifetime of certificates and grants
   std::string organization = "Continuum";  ///< key organization: O= of every subject
+  /// key renew_after (s, wall): a secured process still waiting for its team
+  /// renews its participant once a peer's handshake has been pending this
+  /// long (handshakes.hpp); 0: never.
+  double renew_after_s = 5.0;
+  int max_renewals = 3;  ///< key max_renewals: per process
 };
 
 /// The onboard guard (agent/include/continuum/guard.hpp, docs/reliability.md):

@@ -22,6 +22,9 @@
 #include <mutex>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "continuum/handshakes.hpp"
 
 namespace continuum::dds {
 
@@ -70,6 +73,11 @@ class Participant {
   fdds::Publisher* publisher() const { return publisher_; }
   fdds::Subscriber* subscriber() const { return subscriber_; }
   int domain_id() const { return domain_id_; }
+  bool secured() const { return secured_; }
+
+  /// Secured: the peers discovered more than `after_s` (s, wall) ago whose
+  /// handshake neither succeeded nor was refused (handshakes.hpp); empty unsecured.
+  std::vector<Handshakes::Stalled> stalled_handshakes(double after_s) const;
 
   /// The topic of that name, created on first use; the type is registered once.
   template <class PubSubType>
@@ -92,12 +100,14 @@ class Participant {
  private:
   using ReturnCode_t = eprosima::fastrtps::types::ReturnCode_t;
   int domain_id_;
+  bool secured_ = false;
   fdds::DomainParticipant* participant_ = nullptr;
   fdds::Publisher* publisher_ = nullptr;
   fdds::Subscriber* subscriber_ = nullptr;
   std::mutex mutex_;
   std::map<std::string, fdds::Topic*> topics_;
-  std::unique_ptr<fdds::DomainParticipantListener> tracer_;
+  class Listener;
+  std::unique_ptr<Listener> listener_;  ///< outlives participant_ (deleted in ~Participant)
 };
 
 /// A DEADLINE on a periodic stream (docs/reliability.md), wall clock. Writer
@@ -111,6 +121,12 @@ struct Watch {
   /// passes without a sample (so repeatedly while the writer is silent).
   std::function<void()> on_deadline_missed;
 };
+
+struct IdentityFiles;
+/// The DDS Security plugins and this identity's files (security.hpp) as Fast
+/// DDS reads them, every value a file:/// URI of an absolute path. Participant
+/// does this; for a participant built by hand (tests).
+void add_security(fdds::DomainParticipantQos& qos, const IdentityFiles& files);
 
 /// Seconds as a Fast DDS duration.
 eprosima::fastrtps::Duration_t duration(double s);

@@ -51,6 +51,11 @@ class Session {
   /// The clock they are judged against is the newest simulated time accepted
   /// so far from any source (ground truth or a state).
   void on_state(const StateFrame& f);
+  /// The stream of samples starts again after a gap (the monitor renewed its
+  /// DDS participant, docs/security.md): the next state sets the clock the
+  /// others are checked against, not the last one heard before the gap, which
+  /// would take every later state for one from the future.
+  void on_stream_restart() { clock_s_.reset(); }
   void on_truth(const TruthFrame& f);
   const RejectCounts& rejected() const { return rejected_; }
   /// Agent `id`'s process died (the node decides: liveliness, or its states
