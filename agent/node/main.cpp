@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
   int domain = 0;
   continuum::agent::AgentNodeOptions opt;
   std::string dds_profile, matched_file, security;
-  bool matched_needs_vehicle = false;
+  bool matched_needs_vehicle = false, no_renewal = false;
   app.add_option("--id", id, "this vehicle's agent id (from the config)")->required();
   app.add_option("--config", config, "team configuration (YAML)")
       ->required()
@@ -114,6 +114,9 @@ int main(int argc, char** argv) {
   app.add_flag("--matched-needs-vehicle", matched_needs_vehicle,
                "write the --matched-file only once the simulator's link to this vehicle is "
                "matched too (continuum-launch)");
+  app.add_flag("--no-renewal", no_renewal,
+               "secured: never renew this agent's participant when a handshake stalls "
+               "(security.renew_after); continuum-launch restarts the agents it starts instead");
   app.add_flag_callback(
       "--realtime", [&opt] { opt.time_mode = continuum::TimeMode::kRealtime; },
       "real time, with a continuum-sim --realtime: wait for no in-neighbour state, and "
@@ -160,10 +163,12 @@ int main(int argc, char** argv) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   continuum::ParticipantRenewal renewal(
-      {cfg.security.renew_after_s, security.empty() ? 0 : cfg.security.max_renewals});
+      {cfg.security.renew_after_s, security.empty() || no_renewal ? 0 : cfg.security.max_renewals});
   try {
     // One participant at a time; a renewal starts this vehicle's DDS side afresh.
-    for (;;) {
+    for (bool renewing = false;; renewing = true) {
+      // Only now: the old node stopped on it and is gone.
+      if (renewing) g_stop.store(false);
       continuum::dds::Participant participant(domain, "continuum-agent-" + std::to_string(id),
                                               security);
       continuum::agent::AgentNode node(participant, id, cfg, opt);
@@ -180,10 +185,7 @@ int main(int argc, char** argv) {
                              std::ref(renewal), std::ref(renew));
       node.run(g_stop);
       watch = {};
-      if (renew.load() && !g_signalled.load()) {
-        g_stop.store(false);
-        continue;
-      }
+      if (renew.load() && !g_signalled.load()) continue;
       const auto states = node.rejected_states();
       const auto& sensors = node.rejected_sensors();
       if (!stats_file.empty()) {

@@ -199,7 +199,8 @@ int main(int argc, char** argv) {
     bool ready_written = ready_file.empty();
     auto last_wait_note = start;
     while (true) {
-      if (renewal.options().after_s > 0.0) {
+      if (renewal.options().after_s > 0.0 && renewal.options().max_renewals > 0 &&
+          !renewal.served()) {
         const auto stalled = node->stalled_handshakes(renewal.options().after_s);
         if (renewal.due(node->all_matched(), stalled.size())) {
           std::fprintf(stderr,

@@ -28,7 +28,7 @@ continuum_test(test_docker SOURCES test_docker.cpp ../e2e/run.cpp
 target_compile_definitions(test_docker PRIVATE CONTINUUM_DOCKER_STATE="${state}"
   CONTINUUM_DOCKER_IMAGE="${image}")
 foreach(t continuum-launch continuum-sim continuum-agent continuum-monitor continuum-plan
-    continuum-team)
+    continuum-team continuum-pki)
   if(TARGET ${t})
     add_dependencies(test_docker ${t})
   endif()

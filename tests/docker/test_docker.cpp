@@ -205,6 +205,32 @@ TEST_F(Docker, PaperTeamFliesInContainersAsOnTheHost) {
   EXPECT_EQ(sim["sim_time_s"], h["sim"]["sim_time_s"]);
 }
 
+// The paper's team secured in containers: each service mounts its own
+// identity only, and the flight holds as on the host. The image runs as uid
+// 1000, so the PKI is made as that user (docs/security.md#deployment).
+TEST_F(Docker, SecuredPaperTeamFliesInContainers) {
+  const std::string pki = (dir_ / "pki").string();
+  RunResult r = run({bin("continuum-pki"), source("config/five_agent.yaml"), "--out", pki}, 60);
+  ASSERT_EQ(r.status, 0) << r.err;
+  r = run({"/bin/chown", "-R", "1000:1000", pki}, 60);
+  ASSERT_EQ(r.status, 0) << r.err;
+  emit(source("config/five_agent.yaml"), {"--secure", "--pki", pki});
+  r = up();
+  ASSERT_EQ(r.status, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("result: held (exit 0): every constraint held"), std::string::npos) << r.out;
+  const auto rows = constraint_rows(r.out);
+  ASSERT_EQ(rows.size(), 4u) << r.out;
+  for (const auto& row : rows) EXPECT_NE(row.find(" held "), std::string::npos) << row;
+  const json m = monitor_summary();
+  ASSERT_TRUE(m.is_object());
+  EXPECT_EQ(m["held"], true);
+  for (const auto& [id, a] : m["agents"].items()) EXPECT_EQ(a["mission_complete"], true) << id;
+  const json sim = sim_stats();
+  ASSERT_TRUE(sim.is_object()) << compose({"logs", "sim"}).out;
+  std::printf("secured containers: compose up %.1f s (wall), real-time factor %.2f\n", up_wall_s_,
+              sim["real_time_factor"].get<double>());
+}
+
 // A user's own team: a 12-agent config made by continuum-team outside the
 // image, mounted read-only from the host.
 TEST_F(Docker, MountedTwelveAgentTeamFlies) {

@@ -12,6 +12,7 @@
 #include <fstream>
 #include <iterator>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -61,7 +62,17 @@ TEST(Scale, HundredAgentsInSetpointModeThroughTheDiscoveryServerHoldEveryConstra
            "plan.segment_duration=4"},
           600);
   std::filesystem::remove_all(dir);
-  const std::string tail = f.err.substr(f.err.size() > 6000 ? f.err.size() - 6000 : 0);
+  // The launcher's own lines say who was missing; the discovery server's
+  // errors at teardown would fill any tail of the whole stderr.
+  std::string tail;
+  {
+    std::istringstream in(f.err);
+    for (std::string line; std::getline(in, line);)
+      if (line.find("continuum-launch:") != std::string::npos ||
+          line.find("[monitor]") != std::string::npos)
+        tail += line + "\n";
+    if (tail.size() > 6000) tail = tail.substr(tail.size() - 6000);
+  }
   EXPECT_EQ(f.status, 0) << tail;
   const json j = json::parse(f.out, nullptr, false);
   ASSERT_TRUE(j.is_object() && j.contains("monitor") && j.contains("startup")) << f.out << tail;

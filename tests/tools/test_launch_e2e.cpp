@@ -73,6 +73,7 @@ TEST(LaunchE2e, SingleVehicleFlightEndsCleanly) {
   const auto& up = j.at("startup");
   EXPECT_LE(up.at("all_up_s").get<double>(), up.at("all_matched_s").get<double>());
   EXPECT_LE(up.at("all_matched_s").get<double>(), up.at("ready_s").get<double>());
+  EXPECT_EQ(up.at("restarts"), 0);  // unsecured: never
   // The domain is free again once the launcher is gone.
   const int domain = j.at("domain");
   EXPECT_TRUE(cl::DomainLock::try_acquire(domain)) << "domain " << domain << " still locked";

@@ -324,8 +324,10 @@ TEST_F(LauncherTest, AnAgentThatNeverMatchesMakesTheLauncherGiveUpNamingIt) {
   EXPECT_TRUE(j.at("startup").at("ready_s").is_null());
   for (const char* p : {"sim", "agent 1", "agent 2", "agent 3"})
     EXPECT_EQ(j.at("processes").at(p), "exited with status 0") << p;
-  // Agent 2 was given where to say it matched, like every agent.
+  // Agent 2 was given where to say it matched, like every agent, and is
+  // restarted by the launcher rather than renewing its participant itself.
   EXPECT_THAT(lines(f("agent-2.args")), ::testing::Contains("--matched-file"));
+  EXPECT_THAT(lines(f("agent-2.args")), ::testing::Contains("--no-renewal"));
 }
 
 TEST_F(LauncherTest, AnAgentThatDiesBeforeItMatchedIsNamedWithItsEnd) {

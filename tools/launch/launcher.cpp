@@ -338,8 +338,8 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
     // hold a lockstep team at its first tick (and a secured pair that never
     // authenticates is found here, docs/security.md).
     if (!files.matched_dir.empty())
-      agent.argv.insert(agent.argv.end(),
-                        {"--matched-file", matched_file(files, a.id), "--matched-needs-vehicle"});
+      agent.argv.insert(agent.argv.end(), {"--matched-file", matched_file(files, a.id),
+                                           "--matched-needs-vehicle", "--no-renewal"});
     out.push_back(std::move(agent));
   }
 

@@ -360,7 +360,7 @@ void Launcher::restart(Run& r, int id) {
   for (const auto& c : r.commands)
     if (c.name == name) cmd = &c;
   say(name + " has not matched what it waits for after " +
-      fmt_s(cl::StuckRestartOptions{}.after_s) + " s: restarting it (restart " +
+      fmt_s(r.restarts.options().after_s) + " s: restarting it (restart " +
       std::to_string(r.restarts.restarts(id)) +
       "; Fast DDS 2.9.1 can leave a secured pair unauthenticated for good, docs/security.md)");
   stop({slot}, SIGTERM);
@@ -424,6 +424,7 @@ void Launcher::wait_until_ready(Run& r, int domain) {
     say(progress.finish(elapsed_s(), startup_state(r)));  // who could not be started
   }
   r.result.startup = progress.json();
+  r.result.startup["restarts"] = r.restarts.total();
 
   // Our own participant: it carries the MissionCommand for the whole run
   // (transient local, so a process that joins late still gets it).

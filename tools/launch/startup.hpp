@@ -115,6 +115,7 @@ class StuckRestarts {
   std::vector<int> due(double t_s, const StartupState& s);
   int restarts(int id) const;
   int total() const;  ///< restarts of every process so far
+  const StuckRestartOptions& options() const { return opt_; }
 
  private:
   struct Process {
