@@ -26,6 +26,7 @@
 #include "continuum/dds/ports.hpp"
 #include "continuum/dds/security.hpp"
 #include "continuum/dds/topics.hpp"
+#include "continuum/handshakes.hpp"
 #include "continuum/peer_health.hpp"
 #include "continuum/team.hpp"
 #include "continuumPubSubTypes.h"
@@ -113,13 +114,37 @@ int mission_only(const cl::Options& opt, const continuum::TeamConfig& cfg,
     return std::any_of(sigs.begin(), sigs.end(), is_interrupt);
   };
   try {
-    cdds::Participant participant(domain, "continuum-launch", operator_dir(opt.pki));
-    MissionWriter writer(participant, cdds::topics::mission(), cdds::Qos::kLatched);
+    auto participant =
+        std::make_unique<cdds::Participant>(domain, "continuum-launch", operator_dir(opt.pki));
+    auto writer =
+        std::make_unique<MissionWriter>(*participant, cdds::topics::mission(), cdds::Qos::kLatched);
     say("domain " + std::to_string(domain) + ": waiting for the team's " +
         std::to_string(expected) + " readers of the MissionCommand");
-    while (static_cast<std::size_t>(writer.matched()) < expected)
+    // Secured: every handshake settled too, and a new participant of ours
+    // for one that stalls (docs/security.md); nothing was written yet.
+    continuum::ParticipantRenewal renewal(
+        {cfg.security.renew_after_s, opt.pki.empty() ? 0 : cfg.security.max_renewals});
+    const bool can_renew = renewal.options().after_s > 0.0 && renewal.options().max_renewals > 0;
+    while (true) {
+      const bool all = static_cast<std::size_t>(writer->matched()) >= expected;
+      const bool out_of_renewals = renewal.renewals() >= renewal.options().max_renewals;
+      if (all && (participant->stalled_handshakes(0.0).empty() || out_of_renewals)) break;
       if (interrupted(20)) return 0;
-    if (!writer.write(mission_command(cfg, takeoff, start))) {
+      if (!can_renew) continue;
+      const auto stalled = participant->stalled_handshakes(renewal.options().after_s);
+      if (!renewal.due(false, stalled.size())) continue;
+      say("the DDS Security handshake with " + continuum::describe(stalled) +
+          " never completed: a new launcher participant (renewal " +
+          std::to_string(renewal.renewals()) + " of " +
+          std::to_string(renewal.options().max_renewals) + "; Fast DDS 2.9.1, docs/security.md)");
+      writer.reset();
+      participant.reset();
+      participant =
+          std::make_unique<cdds::Participant>(domain, "continuum-launch", operator_dir(opt.pki));
+      writer = std::make_unique<MissionWriter>(*participant, cdds::topics::mission(),
+                                               cdds::Qos::kLatched);
+    }
+    if (!writer->write(mission_command(cfg, takeoff, start))) {
       say("Fast DDS refused the MissionCommand");
       return cl::kExitFailure;
     }
@@ -359,9 +384,8 @@ void Launcher::restart(Run& r, int id) {
   const cl::SpawnOptions* cmd = nullptr;
   for (const auto& c : r.commands)
     if (c.name == name) cmd = &c;
-  say(name + " has not matched what it waits for after " +
-      fmt_s(r.restarts.options().after_s) + " s: restarting it (restart " +
-      std::to_string(r.restarts.restarts(id)) +
+  say(name + " has not matched what it waits for after " + fmt_s(r.restarts.options().after_s) +
+      " s: restarting it (restart " + std::to_string(r.restarts.restarts(id)) +
       "; Fast DDS 2.9.1 can leave a secured pair unauthenticated for good, docs/security.md)");
   stop({slot}, SIGTERM);
   try {
@@ -440,6 +464,14 @@ void Launcher::wait_until_ready(Run& r, int domain) {
       double match_wait_s = 10.0;
       if (const char* w = std::getenv("CONTINUUM_MISSION_MATCH_WAIT_S"))
         match_wait_s = std::atof(w);
+      // Secured, also every handshake settled: a reader count can still hold a
+      // reader of a participant that renewed, while the pair with its
+      // successor never authenticates (docs/security.md).
+      const double stall_s = cfg_.security.renew_after_s;
+      auto pending = [&r](double after_s) {
+        return r.pki.empty() ? std::vector<continuum::Handshakes::Stalled>{}
+                             : r.participant->stalled_handshakes(after_s);
+      };
       for (int attempt = 1;; ++attempt) {
         const auto match_deadline =
             cl::Clock::now() + std::chrono::duration_cast<cl::Clock::duration>(
@@ -447,18 +479,27 @@ void Launcher::wait_until_ready(Run& r, int domain) {
         // Pumping, not sleeping: a child blocked on a full stdout/stderr pipe
         // sends nothing, and once its peers' leases expire on their side only,
         // Fast DDS 2.9.1 never authenticates it again (docs/security.md).
-        while (static_cast<std::size_t>(r.writer->matched()) < expected &&
-               cl::Clock::now() < match_deadline)
+        std::vector<continuum::Handshakes::Stalled> stalled;
+        while (cl::Clock::now() < match_deadline) {
+          if (static_cast<std::size_t>(r.writer->matched()) >= expected && pending(0.0).empty())
+            break;
+          if (stall_s > 0.0 && !(stalled = pending(stall_s)).empty()) break;
           if (!pump_before_flight(r, std::chrono::milliseconds(10))) return;
+        }
         const auto matched = static_cast<std::size_t>(r.writer->matched());
         // Secured, a reader missing is a pair that may never authenticate:
         // a new participant of ours is authenticated afresh. Nothing was
         // written yet, so nobody gets the command twice.
-        if (matched >= expected || r.pki.empty() || attempt > 3) break;
-        say("the MissionCommand reached " + std::to_string(matched) + " of " +
-            std::to_string(expected) + " readers after " + fmt_s(match_wait_s) +
-            " s: a new launcher participant (Fast DDS 2.9.1 can leave a secured pair "
-            "unauthenticated for good, docs/security.md)");
+        if ((matched >= expected && pending(0.0).empty()) || r.pki.empty() || attempt > 3) break;
+        if (!stalled.empty())
+          say("the DDS Security handshake with " + continuum::describe(stalled) +
+              " never completed: a new launcher participant (Fast DDS 2.9.1 can leave a "
+              "secured pair unauthenticated for good, docs/security.md)");
+        else
+          say("the MissionCommand reached " + std::to_string(matched) + " of " +
+              std::to_string(expected) + " readers after " + fmt_s(match_wait_s) +
+              " s: a new launcher participant (Fast DDS 2.9.1 can leave a secured pair "
+              "unauthenticated for good, docs/security.md)");
         r.writer.reset();
         r.participant.reset();
         r.participant =
