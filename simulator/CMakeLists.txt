@@ -1,6 +1,7 @@
 # continuum_simlib: quadrotor physics and sensor simulation (DDS-free).
 add_library(continuum_simlib
   src/autopilots.cpp
+  src/esc_watchdog.cpp
   src/ground.cpp
   src/imu.cpp
   src/mocap.cpp

@@ -507,7 +507,7 @@ void emit_canonical(YAML::Emitter& e, const YAML::Node& n) {
 
 VehicleInterfaceParams parse_vehicle_interface(const yaml::Node& n) {
   n.expect_map();
-  n.allow_keys({"interface", "setpoint_timeout", "setpoint_loss_hold"});
+  n.allow_keys({"interface", "setpoint_timeout", "setpoint_loss_hold", "command_timeout"});
   VehicleInterfaceParams p;
   if (auto c = n.optional("interface")) {
     const std::string v = c->as<std::string>();
@@ -526,6 +526,7 @@ VehicleInterfaceParams parse_vehicle_interface(const yaml::Node& n) {
   };
   if (auto c = n.optional("setpoint_timeout")) p.setpoint_timeout_s = positive_s(*c);
   if (auto c = n.optional("setpoint_loss_hold")) p.setpoint_loss_hold_s = positive_s(*c);
+  if (auto c = n.optional("command_timeout")) p.command_timeout_s = positive_s(*c);
   return p;
 }
 

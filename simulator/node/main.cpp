@@ -110,6 +110,8 @@ int main(int argc, char** argv) {
   j["command_deadlines_missed"] = nlohmann::json::object();
   for (const auto& [id, n] : s.command_deadlines_missed)
     j["command_deadlines_missed"][std::to_string(id)] = n;
+  j["command_timeouts"] = nlohmann::json::object();
+  for (const auto& [id, n] : s.command_timeouts) j["command_timeouts"][std::to_string(id)] = n;
   j["flight_done"] = s.flight_done;
   if (!s.roundtrip_us.empty()) {
     auto q = s.roundtrip_us;

@@ -48,6 +48,7 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
   for (std::size_t i = 0; i < cfg.agents.size(); ++i) {
     Vehicle v;
     v.id = cfg.agents[i].id;
+    if (!setpoint) v.esc.emplace(cfg.vehicle.command_timeout_s);
     if (setpoint)
       v.odometry = std::make_unique<dds::Writer<msg::VehicleFrame, msg::VehicleFramePubSubType>>(
           participant_, dds::topics::odometry(v.id), dds::Qos::kStream,
@@ -113,7 +114,9 @@ bool SimNode::take_answer(std::size_t index, std::uint64_t tick, bool flight_don
 
 void SimNode::on_command(std::size_t index, const msg::MotorCommand& c) {
   std::lock_guard<std::mutex> lock(mutex_);
-  if (take_answer(index, c.tick(), c.flight_done())) vehicles_[index].last = dds::from_msg(c);
+  if (take_answer(index, c.tick(), c.flight_done()))
+    vehicles_[index].esc->receive(dds::from_msg(c),
+                                  static_cast<double>(c.tick()) / cfg_.sim.control_rate_hz);
 }
 
 void SimNode::on_setpoint(std::size_t index, const msg::SetpointCommand& c) {
@@ -159,13 +162,15 @@ void SimNode::on_command_deadline(std::size_t index) {
   // stream rightly pauses.
   if (!started_.load() || health_.lost(index) || v.done || flight_over_.load()) return;
   ++stats_.command_deadlines_missed[v.id];
-  // In real time the vehicle flies on its last command meanwhile (run());
+  // In real time the vehicle flies on its last command meanwhile, for the
+  // ESCs' timeout at most (drive_motors);
   // say so once. In lockstep the tick simply waits.
   if (realtime() && stats_.command_deadlines_missed[v.id] == 1)
     std::fprintf(stderr,
                  "continuum-sim: agent %d: no motor command within its %.4f s DEADLINE at t = "
-                 "%.3f s: holding its last command\n",
-                 v.id, dds::control_deadline_s(cfg_, TimeMode::kRealtime), world_time_s_.load());
+                 "%.3f s: holding its last command (for %.3f s at most)\n",
+                 v.id, dds::control_deadline_s(cfg_, TimeMode::kRealtime), world_time_s_.load(),
+                 cfg_.vehicle.command_timeout_s);
 }
 
 void SimNode::check_silent() {
@@ -173,6 +178,29 @@ void SimNode::check_silent() {
     std::fprintf(stderr, "continuum-sim: agent %d %s, silent for %.3f s\n", vehicles_[l.index].id,
                  l.reason == AgentsHealth::Loss::kLiveliness ? "lost its liveliness" : "hung",
                  l.silent_s);
+}
+
+void SimNode::drive_motors(std::size_t index) {
+  Vehicle& v = vehicles_[index];
+  const double t = world_.time_s();
+  world_.set_command(v.id, v.esc->output(t));
+  const bool cut = v.esc->signal_lost(t);
+  if (cut == v.esc_cut) return;
+  v.esc_cut = cut;
+  // A lost vehicle's motors are stopped anyway; a done one is on the ground.
+  if (health_.lost(index) || v.done) return;
+  if (cut) {
+    ++stats_.command_timeouts[v.id];
+    std::fprintf(stderr,
+                 "continuum-sim: agent %d: no motor command for %.3f s at t = %.3f s: its ESCs "
+                 "stop driving the motors (vehicle.command_timeout)\n",
+                 v.id, v.esc->silence_s(t), t);
+  } else {
+    std::fprintf(stderr,
+                 "continuum-sim: agent %d: motor commands back at t = %.3f s: its ESCs drive the "
+                 "motors again\n",
+                 v.id, t);
+  }
 }
 
 std::size_t SimNode::live_vehicles() const {
@@ -336,7 +364,7 @@ bool SimNode::run(const std::atomic<bool>& stop) {
         // A lost agent's autopilot is still landing its vehicle.
         vehicle_down = autopilots_->disarmed(v.id) || world_.truth(v.id).motors_stopped;
       } else {
-        world_.set_command(v.id, v.last);
+        drive_motors(i);
       }
       // A lost vehicle cannot say it is done; the others finishing ends the flight.
       all_done = all_done && (v.done || (health_.lost(i) && vehicle_down));

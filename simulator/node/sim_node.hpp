@@ -5,8 +5,10 @@
 // the physics every tick; at each state tick the VehicleFrames go out, and in
 // lockstep the world advances the next state period only when every
 // vehicle's SetpointCommand for that tick is in. Real time: ticks are paced by
-// the wall clock and a late answer is replaced by the last one. When an agent
-// is taken for lost is continuum::AgentsHealth (peer_health.hpp).
+// the wall clock and a late answer is replaced by the last one, for
+// vehicle.command_timeout at most (then the ESCs stop driving the motors,
+// sim::EscWatchdog). When an agent is taken for lost is
+// continuum::AgentsHealth (peer_health.hpp).
 //
 // Topics (docs/topics.md), with their QoS preset (dds::Qos):
 //   writes continuum/sim/vehicle/<id>/sensors   kStream   (DEADLINE in real time), motors
@@ -35,6 +37,7 @@
 #include "continuum/dds/dds.hpp"
 #include "continuum/peer_health.hpp"
 #include "continuum/sim/autopilots.hpp"
+#include "continuum/sim/esc_watchdog.hpp"
 #include "continuum/sim/world.hpp"
 #include "continuumPubSubTypes.h"
 
@@ -71,6 +74,9 @@ struct SimStats {
   /// writers (all vehicles), requested by each vehicle's command reader.
   std::uint64_t sensor_deadlines_missed = 0;
   std::map<int, std::uint64_t> command_deadlines_missed;
+  /// Times a live vehicle's ESCs stopped driving its motors (no MotorCommand
+  /// for vehicle.command_timeout, real time), per agent.
+  std::map<int, std::uint64_t> command_timeouts;
   bool flight_done = false;  ///< every agent landed after its plan
   /// Setpoints rejected (an infinite component), per agent.
   std::map<int, std::uint64_t> rejected_setpoints;
@@ -99,7 +105,9 @@ class SimNode {
     std::unique_ptr<dds::Writer<msg::VehicleFrame, msg::VehicleFramePubSubType>> odometry;
     std::unique_ptr<dds::Reader<msg::SetpointCommand, msg::SetpointCommandPubSubType>> setpoint;
     std::unique_ptr<dds::AliveWatch> alive;  ///< its agent's liveliness token
-    MotorCommand last{};
+    /// Motors interface: the ESCs, driving the motors on its latest command.
+    std::optional<EscWatchdog> esc;
+    bool esc_cut = false;  ///< the ESCs stopped driving the motors (said once)
     agent::VehicleSetpoint last_setpoint;
     bool fresh_setpoint = false;  ///< last_setpoint not yet given to the autopilot
     bool done = false;            ///< its agent said the flight is over
@@ -129,6 +137,9 @@ class SimNode {
   std::size_t live_vehicles() const;  ///< under mutex_
   /// Marks lost the vehicles health_ takes for lost or hung, saying so.
   void check_silent();  ///< under mutex_
+  /// Motors interface: the world's command of vehicle `index` this tick, from
+  /// its ESCs, saying when they stop and start driving its motors.
+  void drive_motors(std::size_t index);  ///< under mutex_
 
   TeamConfig cfg_;
   SimNodeOptions opt_;

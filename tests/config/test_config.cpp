@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <fstream>
+#include <initializer_list>
 #include <numbers>
 #include <random>
 #include <sstream>
@@ -233,16 +234,9 @@ TEST(TeamConfig, OverrideThatBreaksARuleNamesTheOverride) {
   EXPECT_THROW(load_team_config(kFiveAgent, {"noequals"}), ConfigError);
 }
 
-TEST(TeamConfig, SecurityRenewalDefaultsAndLimits) {
-  const TeamConfig d = load_team_config(kFiveAgent);
-  EXPECT_DOUBLE_EQ(d.security.renew_after_s, 5.0);
-  EXPECT_EQ(d.security.max_renewals, 3);
-  const TeamConfig off =
-      load_team_config(kFiveAgent, {"security.renew_after=0", "security.max_renewals=1"});
-  EXPECT_DOUBLE_EQ(off.security.renew_after_s, 0.0);
-  EXPECT_EQ(off.security.max_renewals, 1);
-  for (const char* bad : {"security.renew_after=-1", "security.renew_after=4000",
-                          "security.max_renewals=-1", "security.max_renewals=1.5"}) {
+// Each override alone is refused, and the error names its key.
+void expect_each_rejected_naming_its_key(std::initializer_list<const char*> overrides) {
+  for (const char* bad : overrides) {
     try {
       load_team_config(kFiveAgent, {bad});
       ADD_FAILURE() << "accepted " << bad;
@@ -251,6 +245,31 @@ TEST(TeamConfig, SecurityRenewalDefaultsAndLimits) {
       EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << e.what();
     }
   }
+}
+
+TEST(TeamConfig, SecurityRenewalDefaultsAndLimits) {
+  const TeamConfig d = load_team_config(kFiveAgent);
+  EXPECT_DOUBLE_EQ(d.security.renew_after_s, 5.0);
+  EXPECT_EQ(d.security.max_renewals, 3);
+  const TeamConfig off =
+      load_team_config(kFiveAgent, {"security.renew_after=0", "security.max_renewals=1"});
+  EXPECT_DOUBLE_EQ(off.security.renew_after_s, 0.0);
+  EXPECT_EQ(off.security.max_renewals, 1);
+  expect_each_rejected_naming_its_key({"security.renew_after=-1", "security.renew_after=4000",
+                                       "security.max_renewals=-1", "security.max_renewals=1.5"});
+}
+
+TEST(TeamConfig, VehicleTimeoutsDefaultsAndLimits) {
+  const TeamConfig d = load_team_config(kFiveAgent);
+  EXPECT_DOUBLE_EQ(d.vehicle.setpoint_timeout_s, 0.5);
+  EXPECT_DOUBLE_EQ(d.vehicle.setpoint_loss_hold_s, 1.0);
+  EXPECT_DOUBLE_EQ(d.vehicle.command_timeout_s, 0.5);
+  EXPECT_DOUBLE_EQ(
+      load_team_config(kFiveAgent, {"vehicle.command_timeout=1.25"}).vehicle.command_timeout_s,
+      1.25);
+  expect_each_rejected_naming_its_key({"vehicle.command_timeout=0", "vehicle.command_timeout=-0.5",
+                                       "vehicle.command_timeout=61", "vehicle.command_timeout=.nan",
+                                       "vehicle.setpoint_timeout=0"});
 }
 
 TEST(TeamConfig, OverrideReachesListElements) {

@@ -265,8 +265,9 @@ TEST_F(Docker, DiscoveryServerAsAService) {
 }
 
 // Real time: one follower's container killed mid-flight. As for a dead agent
-// on one machine (docs/reliability.md): its vehicle falls, the others fly on
-// and land, the monitor names the lost agent; no two vehicles touch.
+// on one machine (docs/reliability.md): its ESCs stop its motors at
+// vehicle.command_timeout and it falls, the others fly on and land, the
+// monitor names the lost agent; no two vehicles touch.
 TEST_F(Docker, RealTimeFollowerContainerKilledMidFlight) {
   // The tests' 15 or so containers share two cores with whatever else runs:
   // wall-clock limits a few times the defaults, so that only the kill (not a
@@ -296,6 +297,9 @@ TEST_F(Docker, RealTimeFollowerContainerKilledMidFlight) {
   const std::string logs = compose({"logs", "--no-color"}).out;
   EXPECT_NE(verdict, "0") << "the flight with a lost agent cannot count as held\n" << logs;
   EXPECT_NE(logs.find("continuum-sim: agent 5 lost"), std::string::npos) << logs;
+  // Its ESCs stopped the motors before the 1.5 s lease ran out: the vehicle fell
+  // where it was instead of flying on its last command into a teammate.
+  EXPECT_NE(logs.find("continuum-sim: agent 5: no motor command for"), std::string::npos) << logs;
   const json mon = monitor_summary();
   ASSERT_TRUE(mon.is_object()) << logs;
   EXPECT_TRUE(mon["lost_agents"].contains("5")) << mon.dump(2);

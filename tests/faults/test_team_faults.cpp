@@ -422,7 +422,16 @@ TEST(TeamFaults, RealTimeStalledInNeighbourIsDroppedAtItsDeadlineAndTakenBack) {
   EXPECT_GE(j["monitor"]["faults"]["agents"]["5"]["state_deadlines_missed"].get<int>(), 1);
   EXPECT_GE(j["sim"]["command_deadlines_missed"].value("5", 0), 1) << j["sim"].dump(2);
   EXPECT_NE(l.err().find("continuum-sim: agent 5: no motor command within its"), std::string::npos);
+  // The stall outlasts vehicle.command_timeout (0.5 s): its ESCs stop the
+  // motors for its last 0.1 s or so and drive them again on the first command
+  // after it; the vehicle dips and flies on.
+  EXPECT_EQ(j["sim"]["command_timeouts"].value("5", 0), 1) << j["sim"].dump(2);
+  EXPECT_NE(l.err().find("continuum-sim: agent 5: motor commands back"), std::string::npos);
+  EXPECT_TRUE(j["sim"]["crashes"].empty()) << j["sim"].dump(2);
   EXPECT_TRUE(j["sim"]["lost_agents"].empty()) << j["sim"].dump(2);
+  std::printf("agent 5's ESCs stopped its motors %d time(s); its largest local deviation %.3f m\n",
+              j["sim"]["command_timeouts"].value("5", 0),
+              j["agents"]["5"]["local_deviation"]["max"].get<double>());
   for (int id = 1; id <= 5; ++id)
     EXPECT_EQ(j["processes"]["agent " + std::to_string(id)], "exited with status 0") << id;
 }

@@ -1,3 +1,3 @@
-foreach(t test_sim_rigid_body test_sim_motor test_sim_ground test_sim_sensors test_sim_world test_sim_params)
+foreach(t test_sim_rigid_body test_sim_motor test_sim_ground test_sim_sensors test_sim_world test_sim_params test_sim_esc)
   continuum_test(${t} SOURCES ${t}.cpp LIBS continuum_simlib LABELS unit)
 endforeach()

@@ -119,6 +119,10 @@ struct VehicleInterfaceParams {
   double setpoint_timeout_s = 0.5;
   /// key setpoint_loss_hold (s, simulated): ...for this long, then lands.
   double setpoint_loss_hold_s = 1.0;
+  /// key command_timeout (s, simulated): motors interface: the simulated
+  /// vehicle's ESCs stop driving the motors once no MotorCommand has come for
+  /// this long (signal loss; sim::EscWatchdog), until one comes.
+  double command_timeout_s = 0.5;
 };
 
 struct TeamConfig {
