@@ -13,7 +13,8 @@ Session::Session(const TeamConfig& cfg, SessionOptions opt)
       opt_(std::move(opt)),
       assembler_(ev_.ids(), opt_.source, opt_.truth_wait_s),
       phase_(ev_.plan_duration_s()),
-      judge_(ev_) {
+      judge_(ev_),
+      clock_(ev_.ids().size()) {
   for (int id : ev_.ids()) {
     live_[id];
     team_ids_.insert(id);
@@ -35,7 +36,21 @@ void Session::on_state(const StateFrame& f) {
   c.desired_position_m = f.desired_position_m;
   c.global_desired_m = f.global_desired_m;
   const int topic = f.topic_id != 0 ? f.topic_id : f.id;
-  if (auto r = check_state(c, topic, team_ids_, ev_.config().faults.samples, clock_s_)) {
+  const SampleLimits& lim = ev_.config().faults.samples;
+  std::optional<SampleReject> r = check_state(c, topic, team_ids_, lim, clock_.now_s());
+  if (r == SampleReject::kFuture) {
+    const double was_s = clock_.now_s().value_or(0.0);
+    if (clock_.future_stamp(f.id, f.stamp_s, lim.max_future_s)) {
+      const double now_s = clock_.now_s().value_or(0.0);
+      std::fprintf(stderr,
+                   "continuum-monitor: the team's states agree they are %.3f s ahead of this "
+                   "monitor's clock (it heard nothing meanwhile): the clock jumps from t = %.3f s "
+                   "to %.3f s\n",
+                   now_s - was_s, was_s, now_s);
+      r = check_state(c, topic, team_ids_, lim, clock_.now_s());
+    }
+  }
+  if (r) {
     if (rejected_.count(*r) == 0)
       std::fprintf(stderr,
                    "continuum-monitor: rejected a state from agent %d's topic (id field %d, "
@@ -44,7 +59,7 @@ void Session::on_state(const StateFrame& f) {
     rejected_.add(*r);
     return;
   }
-  clock_s_ = std::max(clock_s_.value_or(f.stamp_s), f.stamp_s);
+  clock_.advance(f.stamp_s);
   AgentFaults& af = faults_[f.id];
   if (f.using_fallback) {
     ++af.fallback_states;
@@ -88,8 +103,8 @@ void Session::on_state(const StateFrame& f) {
 void Session::on_agent_lost(int id) {
   if (!live_.count(id) || assembler_.lost().count(id) || flight_ended_) return;
   std::fprintf(stderr, "continuum-monitor: %s %d lost (its process died) at t = %.3f s\n",
-               ev_.is_leader(id) ? "leader" : "agent", id, clock_s_.value_or(0.0));
-  lost_at_[id] = clock_s_.value_or(0.0);
+               ev_.is_leader(id) ? "leader" : "agent", id, clock_.now_s().value_or(0.0));
+  lost_at_[id] = clock_.now_s().value_or(0.0);
   assembler_.mark_lost(id);
 }
 
@@ -108,7 +123,7 @@ void Session::on_truth(const TruthFrame& f) {
     last_truth_tick_ = f.tick;
     down_ = f.down;
   }
-  if (std::isfinite(f.time_s)) clock_s_ = std::max(clock_s_.value_or(f.time_s), f.time_s);
+  if (std::isfinite(f.time_s)) clock_.advance(f.time_s);
   assembler_.add_truth(f);
 }
 
@@ -251,6 +266,7 @@ nlohmann::json Session::summary_json(const Verdict& v) const {
     const auto reason = static_cast<SampleReject>(i);
     r[to_string(reason)] = rejected_.count(reason);
   }
+  j["clock_jumps"] = {{"count", clock_.jumps()}, {"largest_s", clock_.largest_jump_s()}};
   return j;
 }
 

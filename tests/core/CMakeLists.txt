@@ -11,3 +11,4 @@ continuum_test(test_theorem1_3d SOURCES test_theorem1_3d.cpp LIBS continuum_core
 continuum_test(test_designer SOURCES test_designer.cpp LIBS continuum_core LABELS unit)
 continuum_test(test_peer_health SOURCES test_peer_health.cpp LIBS continuum_core LABELS unit)
 continuum_test(test_handshakes SOURCES test_handshakes.cpp LIBS continuum_core LABELS unit)
+continuum_test(test_stamp_clock SOURCES test_stamp_clock.cpp LIBS continuum_core LABELS unit)

@@ -40,6 +40,20 @@ std::vector<std::string> split(const std::string& line) {
   return out;
 }
 
+// A session that waits 0.5 s for ground truth, and a flight that sends none.
+cm::SessionOptions estimates_options() {
+  cm::SessionOptions opt;
+  opt.truth_wait_s = 0.5;
+  return opt;
+}
+
+Flight estimates_flight() {
+  Flight f;
+  f.truth = false;
+  f.mission_after = 0;
+  return f;
+}
+
 }  // namespace
 
 TEST(Session, AFlightOnPlanHoldsAndAMissionCommandArrivingLateStillCounts) {
@@ -137,6 +151,31 @@ TEST(Session, AfterAStreamRestartTheNextStateSetsTheClock) {
   s.on_state(cm::testing::state(2, 481, 8.02, p, p));
   EXPECT_EQ(s.rejected().count(R::kFuture), 1u);
   EXPECT_EQ(s.rejected().total(), 1u);
+}
+
+// Without ground truth the clock is the states' stamps. A monitor that heard
+// nothing for longer than sample_max_future (a link dropout, a stall) must
+// not take every later state for one from the future: once three states from
+// two agents agree, its clock jumps to them and the flight is judged to its
+// end. Only the two states before the jump are lost; the verdict names the
+// second it did not see (incomplete, exit 3), as for any gap.
+TEST(Session, AfterAGapInTheTeamsStatesTheClockJumpsToThem) {
+  cm::Session s(cm::testing::team_config(), estimates_options());
+  Flight f = estimates_flight();
+  f.sends = [](int, double t) { return t < 2.0 || t >= 3.0; };  // a 1 s dropout mid-plan
+  fly(s, f);
+  using R = continuum::SampleReject;
+  EXPECT_EQ(s.rejected().count(R::kFuture), 2u);
+  EXPECT_EQ(s.rejected().total(), 2u);
+  const auto v = s.finish(false, false);
+  EXPECT_EQ(v.exit_code, 3) << v.reason;
+  EXPECT_NE(v.reason.find("no judged sample for 1.0"), std::string::npos) << v.reason;
+  const auto j = s.summary_json(v);
+  EXPECT_TRUE(j["flight_ended"].get<bool>());
+  EXPECT_NEAR(j["mission_phase"]["last_plan_time_s"].get<double>(), 3.0, 0.02);
+  EXPECT_EQ(j["clock_jumps"]["count"], 1);
+  EXPECT_NEAR(j["clock_jumps"]["largest_s"].get<double>(), 1.0, 7.0 / 400.0 + 1e-9);
+  EXPECT_EQ(s.run_info().source, cm::PositionSource::kEstimate);
 }
 
 // Hostile and broken states are rejected per reason and never judged: the
@@ -352,13 +391,8 @@ TEST(Session, AStateFarInThePastIsRejected) {
 }
 
 TEST(Session, WithoutGroundTruthTheEstimatesAreJudged) {
-  cm::SessionOptions opt;
-  opt.truth_wait_s = 0.5;
-  cm::Session s(cm::testing::team_config(), opt);
-  Flight f;
-  f.truth = false;
-  f.mission_after = 0;
-  fly(s, f);
+  cm::Session s(cm::testing::team_config(), estimates_options());
+  fly(s, estimates_flight());
   const auto v = s.finish(false, false);
   EXPECT_EQ(v.exit_code, 0) << v.reason;
   EXPECT_EQ(s.run_info().source, cm::PositionSource::kEstimate);

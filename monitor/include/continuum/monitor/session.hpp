@@ -23,6 +23,7 @@
 #include "continuum/monitor/live_view.hpp"
 #include "continuum/monitor/report.hpp"
 #include "continuum/sample_check.hpp"
+#include "continuum/stamp_clock.hpp"
 
 namespace continuum::monitor {
 
@@ -49,13 +50,14 @@ class Session {
 
   /// States failing check_state are counted (rejected()) and go no further.
   /// The clock they are judged against is the newest simulated time accepted
-  /// so far from any source (ground truth or a state).
+  /// so far from any source (ground truth or a state), which jumps ahead when
+  /// the team's states agree that it is behind (StampClock).
   void on_state(const StateFrame& f);
   /// The stream of samples starts again after a gap (the monitor renewed its
   /// DDS participant, docs/security.md): the next state sets the clock the
   /// others are checked against, not the last one heard before the gap, which
   /// would take every later state for one from the future.
-  void on_stream_restart() { clock_s_.reset(); }
+  void on_stream_restart() { clock_.reset(); }
   void on_truth(const TruthFrame& f);
   const RejectCounts& rejected() const { return rejected_; }
   /// Agent `id`'s process died (the node decides: liveliness, or its states
@@ -117,7 +119,7 @@ class Session {
   std::optional<std::string> bad_input_;
   std::set<int> team_ids_;
   RejectCounts rejected_;
-  std::optional<double> clock_s_;
+  StampClock clock_;
   std::map<int, double> lost_at_;                 ///< agent -> the monitor's clock when it was lost
   std::optional<std::uint64_t> last_truth_tick_;  ///< of the newest ground truth
   std::set<int> down_;                            ///< its vehicles not flying
