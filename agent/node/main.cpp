@@ -72,12 +72,8 @@ void watch_handshakes(std::stop_token stop, const continuum::dds::Participant& p
     const bool needs_met = node.in_neighbours_matched() && node.vehicle_link_matched();
     const auto stalled = participant.stalled_handshakes(after_s);
     if (renewal.due(needs_met, stalled.size())) {
-      std::fprintf(stderr,
-                   "continuum-agent %d: not matched yet, and the DDS Security handshake with %s "
-                   "never completed: renewing this agent's participant (renewal %d of %d; Fast "
-                   "DDS 2.9.1, docs/security.md)\n",
-                   id, continuum::describe(stalled).c_str(), renewal.renewals(),
-                   renewal.options().max_renewals);
+      std::fprintf(stderr, "continuum-agent %d: not matched yet, and %s\n", id,
+                   continuum::renewal_line(stalled, "this agent's", renewal).c_str());
       renew.store(true);
       g_stop.store(true);
       return;
@@ -179,7 +175,7 @@ int main(int argc, char** argv) {
                                matched_needs_vehicle, started);
       std::atomic<bool> renew{false};
       std::jthread watch;
-      if (renewal.options().after_s > 0.0 && renewal.renewals() < renewal.options().max_renewals &&
+      if (renewal.enabled() && renewal.renewals() < renewal.options().max_renewals &&
           !renewal.served())
         watch = std::jthread(watch_handshakes, std::cref(participant), std::cref(node), id,
                              std::ref(renewal), std::ref(renew));

@@ -27,7 +27,7 @@ std::vector<Handshakes::Stalled> Handshakes::stalled(double t_s, double after_s)
 
 bool ParticipantRenewal::due(bool needs_met, std::size_t stalled) {
   if (needs_met) served_ = true;
-  if (served_ || stalled == 0 || renewals_ >= opt_.max_renewals) return false;
+  if (!enabled() || served_ || stalled == 0 || renewals_ >= opt_.max_renewals) return false;
   ++renewals_;
   return true;
 }
@@ -40,6 +40,13 @@ std::string describe(const std::vector<Handshakes::Stalled>& stalled) {
     out += (out.empty() ? "" : ", ") + (s.name.empty() ? s.guid : s.name) + pending;
   }
   return out;
+}
+
+std::string renewal_line(const std::vector<Handshakes::Stalled>& stalled, const std::string& whose,
+                         const ParticipantRenewal& renewal) {
+  return "the DDS Security handshake with " + describe(stalled) + " never completed: renewing " +
+         whose + " participant (renewal " + std::to_string(renewal.renewals()) + " of " +
+         std::to_string(renewal.options().max_renewals) + "; Fast DDS 2.9.1, docs/security.md)";
 }
 
 }  // namespace continuum

@@ -199,21 +199,18 @@ int main(int argc, char** argv) {
     bool ready_written = ready_file.empty();
     auto last_wait_note = start;
     while (true) {
-      if (renewal.options().after_s > 0.0 && renewal.options().max_renewals > 0 &&
-          !renewal.served()) {
+      if (renewal.enabled() && !renewal.served()) {
         const auto stalled = node->stalled_handshakes(renewal.options().after_s);
         if (renewal.due(node->all_matched(), stalled.size())) {
-          std::fprintf(stderr,
-                       "continuum-monitor: not matched yet, and the DDS Security handshake with "
-                       "%s never completed: renewing this monitor's participant (renewal %d of "
-                       "%d; Fast DDS 2.9.1, docs/security.md)\n",
-                       continuum::describe(stalled).c_str(), renewal.renewals(),
-                       renewal.options().max_renewals);
+          std::fprintf(stderr, "continuum-monitor: not matched yet, and %s\n",
+                       continuum::renewal_line(stalled, "this monitor's", renewal).c_str());
           drain(std::chrono::milliseconds(0));  // what the old participant still holds
           samples_lost += node->samples_lost();
           node.reset();  // its participant goes first: one per process
           node = make_node();
           session->on_stream_restart();
+          std::fprintf(stderr,
+                       "continuum-monitor: its new participant is up; waiting for the team\n");
           last_wait_note = clock::now();
         }
       }

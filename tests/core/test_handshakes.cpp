@@ -75,6 +75,27 @@ TEST(ParticipantRenewal, NeverRenewsOnceServed) {
   EXPECT_EQ(r.renewals(), 0);
 }
 
+TEST(ParticipantRenewal, OffWhenEitherOptionIsNotPositive) {
+  for (const RenewalOptions off : {RenewalOptions{0.0, 3}, RenewalOptions{5.0, 0}}) {
+    ParticipantRenewal r(off);
+    EXPECT_FALSE(r.enabled());
+    EXPECT_FALSE(r.due(false, 4));
+    EXPECT_EQ(r.renewals(), 0);
+  }
+  EXPECT_TRUE(ParticipantRenewal().enabled());
+}
+
+TEST(ParticipantRenewal, TheLineNamesThePeersAndTheRenewal) {
+  ParticipantRenewal r(RenewalOptions{5.0, 3});
+  ASSERT_TRUE(r.due(false, 1));
+  const std::vector<Handshakes::Stalled> stalled{{"01.0f.aa", "continuum-agent-2", 5.14},
+                                                 {"01.0f.bb", "", 6.0}};
+  EXPECT_EQ(continuum::renewal_line(stalled, "this monitor's", r),
+            "the DDS Security handshake with continuum-agent-2 (pending 5.1 s), 01.0f.bb "
+            "(pending 6.0 s) never completed: renewing this monitor's participant (renewal 1 of "
+            "3; Fast DDS 2.9.1, docs/security.md)");
+}
+
 TEST(ParticipantRenewal, DefaultsAreTheDocumentedFigures) {
   const ParticipantRenewal r;
   EXPECT_DOUBLE_EQ(r.options().after_s, 5.0);

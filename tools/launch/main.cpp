@@ -124,19 +124,15 @@ int mission_only(const cl::Options& opt, const continuum::TeamConfig& cfg,
     // for one that stalls (docs/security.md); nothing was written yet.
     continuum::ParticipantRenewal renewal(
         {cfg.security.renew_after_s, opt.pki.empty() ? 0 : cfg.security.max_renewals});
-    const bool can_renew = renewal.options().after_s > 0.0 && renewal.options().max_renewals > 0;
     while (true) {
       const bool all = static_cast<std::size_t>(writer->matched()) >= expected;
       const bool out_of_renewals = renewal.renewals() >= renewal.options().max_renewals;
       if (all && (participant->stalled_handshakes(0.0).empty() || out_of_renewals)) break;
       if (interrupted(20)) return 0;
-      if (!can_renew) continue;
+      if (!renewal.enabled()) continue;
       const auto stalled = participant->stalled_handshakes(renewal.options().after_s);
       if (!renewal.due(false, stalled.size())) continue;
-      say("the DDS Security handshake with " + continuum::describe(stalled) +
-          " never completed: a new launcher participant (renewal " +
-          std::to_string(renewal.renewals()) + " of " +
-          std::to_string(renewal.options().max_renewals) + "; Fast DDS 2.9.1, docs/security.md)");
+      say(continuum::renewal_line(stalled, "the launcher's", renewal));
       writer.reset();
       participant.reset();
       participant =

@@ -63,7 +63,9 @@ class ParticipantRenewal {
 
   /// True: renew now (counted). `needs_met`: every reader it waits for has matched;
   /// `stalled`: Handshakes::stalled(t, options().after_s).size() of the current participant.
+  /// Never true while renewal is off (after_s or max_renewals not positive).
   bool due(bool needs_met, std::size_t stalled);
+  bool enabled() const { return opt_.after_s > 0.0 && opt_.max_renewals > 0; }
   int renewals() const { return renewals_; }
   bool served() const { return served_; }  ///< its needs were met once
   const RenewalOptions& options() const { return opt_; }
@@ -76,5 +78,11 @@ class ParticipantRenewal {
 
 /// "continuum-agent-2 (pending 5.1 s)" for every stalled peer, comma-separated.
 std::string describe(const std::vector<Handshakes::Stalled>& stalled);
+
+/// What a process says as it renews: "the DDS Security handshake with
+/// <describe(stalled)> never completed: renewing <whose> participant (renewal
+/// k of n; Fast DDS 2.9.1, docs/security.md)", k being the renewal just due.
+std::string renewal_line(const std::vector<Handshakes::Stalled>& stalled, const std::string& whose,
+                         const ParticipantRenewal& renewal);
 
 }  // namespace continuum
