@@ -6,13 +6,17 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <mutex>
+#include <stop_token>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "continuum/config.hpp"
@@ -102,8 +106,8 @@ int main(int argc, char** argv) {
                  "a team whose table does not fit is shown as a summary and its worst agents")
       ->check(CLI::Range(1, 100000));
   app.add_option("--timeout", timeout_s,
-                 "give up after this many wall-clock seconds (exit 3 with the summary so far); "
-                 "0: never")
+                 "give up after this many wall-clock seconds (exit 3 with the summary so far; "
+                 "15 s later exit 3 without one if a DDS call has not returned); 0: never")
       ->check(CLI::NonNegativeNumber);
   app.add_option("--ready-file", ready_file,
                  "create this file once every agent's state (and the ground truth) is matched; "
@@ -174,6 +178,25 @@ int main(int argc, char** argv) {
   bool interrupted = false, timed_out = false;
   std::uint64_t samples_lost = 0;  // by the DDS writers, before this monitor had them
   try {
+    // Declared before the node, so that it outlives it: a Fast DDS call that
+    // never returns (seen while a participant was torn down) must not keep
+    // the monitor past its --timeout for ever.
+    std::jthread watchdog;
+    if (const auto deadline_s = cm::exit_deadline_s(timeout_s))
+      watchdog = std::jthread([limit_s = *deadline_s](std::stop_token stop) {
+        std::mutex m;
+        std::condition_variable_any cv;
+        std::unique_lock<std::mutex> lock(m);
+        // Woken early only by the stop the jthread's destructor requests.
+        cv.wait_for(lock, stop, std::chrono::duration<double>(limit_s), [] { return false; });
+        if (stop.stop_requested()) return;
+        std::fprintf(stderr,
+                     "continuum-monitor: still running %.0f s after its --timeout: a DDS call has "
+                     "not returned; exiting without a summary (exit 3)\n",
+                     cm::kExitGrace_s);
+        std::fflush(stderr);
+        std::_Exit(3);
+      });
     auto make_node = [&] {
       return std::make_unique<cm::MonitorNode>(domain, session->evaluator().ids(), !no_truth, cfg,
                                                security);

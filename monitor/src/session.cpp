@@ -8,6 +8,11 @@
 namespace continuum::monitor {
 namespace {}  // namespace
 
+std::optional<double> exit_deadline_s(double timeout_s) {
+  if (!(timeout_s > 0.0)) return std::nullopt;
+  return timeout_s + kExitGrace_s;
+}
+
 Session::Session(const TeamConfig& cfg, SessionOptions opt)
     : ev_(cfg),
       opt_(std::move(opt)),

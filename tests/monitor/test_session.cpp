@@ -517,3 +517,11 @@ TEST(Session, StatesSeenOnceAnAgentsStateIsAccepted) {
       cm::testing::state(2, 1, 0.01, Vec3(4.0, 0.0, 1.5), Vec3(4.0, 0.0, 1.5), FlightMode::kIdle));
   EXPECT_TRUE(s.states_seen());
 }
+
+TEST(ExitDeadline, TheTimeoutPlusTheGraceAndNoneWithoutATimeout) {
+  EXPECT_FALSE(cm::exit_deadline_s(0.0).has_value());
+  EXPECT_FALSE(cm::exit_deadline_s(std::nan("")).has_value());
+  ASSERT_TRUE(cm::exit_deadline_s(12.0).has_value());
+  EXPECT_DOUBLE_EQ(*cm::exit_deadline_s(12.0), 12.0 + cm::kExitGrace_s);
+  EXPECT_DOUBLE_EQ(cm::kExitGrace_s, 15.0);
+}

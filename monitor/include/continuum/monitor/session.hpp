@@ -42,6 +42,13 @@ struct SessionOptions {
   std::string log_path;       ///< CSV log; empty: none (the sidecar goes next to it)
 };
 
+/// Wall time (s since the monitor started) by which a monitor given
+/// `--timeout timeout_s` has exited even if a DDS call never returns (it
+/// stops at timeout_s, then tears its participant down): timeout_s plus
+/// kExitGrace_s. None without a timeout (timeout_s 0).
+inline constexpr double kExitGrace_s = 15.0;
+std::optional<double> exit_deadline_s(double timeout_s);
+
 class Session {
  public:
   /// Throws std::invalid_argument (team the monitor cannot evaluate) or
