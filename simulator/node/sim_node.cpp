@@ -163,8 +163,8 @@ void SimNode::on_command_deadline(std::size_t index) {
   if (!started_.load() || health_.lost(index) || v.done || flight_over_.load()) return;
   ++stats_.command_deadlines_missed[v.id];
   // In real time the vehicle flies on its last command meanwhile, for the
-  // ESCs' timeout at most (drive_motors);
-  // say so once. In lockstep the tick simply waits.
+  // ESCs' timeout at most (drive_motors); say so once. In lockstep the tick
+  // simply waits.
   if (realtime() && stats_.command_deadlines_missed[v.id] == 1)
     std::fprintf(stderr,
                  "continuum-sim: agent %d: no motor command within its %.4f s DEADLINE at t = "
