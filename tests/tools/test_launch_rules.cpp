@@ -243,3 +243,24 @@ TEST_F(OutputPaths, WhatEachModeWrites) {
   here.log = "flight.csv";  // the working directory
   EXPECT_EQ(cl::prepare_output_paths(here), "");
 }
+
+TEST(SummariseEnds, AgentsThatEndedAlikeAreCountedTheOthersNamed) {
+  std::vector<std::pair<std::string, std::string>> ends{{"sim", "exited with status 0"}};
+  for (int id = 1; id <= 100; ++id)
+    ends.emplace_back("agent " + std::to_string(id),
+                      id == 14 ? "killed by SIGABRT (core dumped)" : "exited with status 0");
+  ends.emplace_back("monitor", "exited with status 1");
+  EXPECT_EQ(cl::summarise_ends(ends),
+            "sim exited with status 0; 99 agents exited with status 0; agent 14 killed by SIGABRT "
+            "(core dumped); monitor exited with status 1");
+}
+
+TEST(SummariseEnds, ALoneAgentAndAgentsThatAllEndedDifferentlyAreNamed) {
+  EXPECT_EQ(
+      cl::summarise_ends({{"sim", "exited with status 0"}, {"agent 1", "exited with status 0"}}),
+      "sim exited with status 0; agent 1 exited with status 0");
+  EXPECT_EQ(
+      cl::summarise_ends({{"agent 1", "exited with status 3"}, {"agent 2", "killed by SIGKILL"}}),
+      "agent 1 exited with status 3; agent 2 killed by SIGKILL");
+  EXPECT_EQ(cl::summarise_ends({}), "");
+}

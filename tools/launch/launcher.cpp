@@ -18,6 +18,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <sstream>
 #include <thread>
 
@@ -692,6 +693,29 @@ nlohmann::json result_json(const RunResult& r) {
                   {"mission_start_time_s", r.mission_start_time_s},
                   {"config_fingerprint", r.config_fingerprint}};
   return j;
+}
+
+std::string summarise_ends(const std::vector<std::pair<std::string, std::string>>& processes) {
+  const auto is_agent = [](const std::string& name) { return name.rfind("agent ", 0) == 0; };
+  std::map<std::string, int> agent_ends;  // how -> count
+  for (const auto& [name, how] : processes)
+    if (is_agent(name)) ++agent_ends[how];
+  std::string common;
+  int common_count = 0;
+  for (const auto& [how, n] : agent_ends)
+    if (n > common_count) common = how, common_count = n;
+  std::string out;
+  const auto add = [&out](const std::string& part) { out += (out.empty() ? "" : "; ") + part; };
+  bool counted = false;
+  for (const auto& [name, how] : processes) {
+    if (!is_agent(name) || common_count < 2 || how != common) {
+      add(name + " " + how);
+    } else if (!counted) {
+      add(std::to_string(common_count) + " agents " + common);
+      counted = true;
+    }
+  }
+  return out;
 }
 
 }  // namespace continuum::launch

@@ -262,4 +262,10 @@ struct RunResult {
 nlohmann::json usage_json(const std::vector<std::pair<std::string, Usage>>& usage);
 nlohmann::json result_json(const RunResult& r);
 
+/// The launcher's last line on how the processes ended, short at any team size: the
+/// agents that ended as most of them did are counted ("100 agents exited with status 0"),
+/// every other agent is named with how it ended, and every other process is named, in
+/// order. A lone agent is named, never counted.
+std::string summarise_ends(const std::vector<std::pair<std::string, std::string>>& processes);
+
 }  // namespace continuum::launch

@@ -219,10 +219,8 @@ int Launcher::tear_down(Run& r, const std::string& bin_dir) {
   if (opt_.json) {
     std::cout << result_json(r.result).dump(2) << std::endl;
   } else {
-    std::string how;
-    for (const auto& [name, desc] : r.result.processes)
-      how += (how.empty() ? "" : "; ") + name + " " + desc;
-    say("done (" + r.result.outcome + ", exit " + std::to_string(code) + "): " + how);
+    say("done (" + r.result.outcome + ", exit " + std::to_string(code) +
+        "): " + summarise_ends(r.result.processes));
   }
   return code;
 }
