@@ -2,7 +2,7 @@
 #   continuum-launch config/five_agent.yaml --emit-compose FILE
 # Regenerate it rather than editing it (docs/deploy.md). Build the image first,
 # from the repository root:
-#   DOCKER_BUILDKIT=1 docker build -f docker/Dockerfile -t continuum .
+#   docker build -f docker/Dockerfile -t continuum .
 # then fly; the exit status is the monitor's verdict (0 held, 1 violated):
 #   docker-compose -f FILE up --exit-code-from monitor
 #   docker-compose -f FILE down

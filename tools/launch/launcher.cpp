@@ -535,7 +535,7 @@ std::string compose_yaml(const Options& opt, const TeamConfig& cfg) {
   for (const auto& s : opt.sets) y << " --set " << s;
   y << "\n# Regenerate it rather than editing it (docs/deploy.md). Build the image first,\n"
     << "# from the repository root:\n"
-    << "#   DOCKER_BUILDKIT=1 docker build -f docker/Dockerfile -t continuum .\n"
+    << "#   docker build -f docker/Dockerfile -t continuum .\n"
     << "# then fly; the exit status is the monitor's verdict (0 held, 1 violated):\n"
     << "#   docker-compose -f FILE up --exit-code-from monitor\n"
     << "#   docker-compose -f FILE down\n"
