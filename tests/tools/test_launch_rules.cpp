@@ -264,3 +264,19 @@ TEST(SummariseEnds, ALoneAgentAndAgentsThatAllEndedDifferentlyAreNamed) {
       "agent 1 exited with status 3; agent 2 killed by SIGKILL");
   EXPECT_EQ(cl::summarise_ends({}), "");
 }
+
+TEST(UsageJson, PerKindSumsTheContextSwitchesOfEveryProcess) {
+  cl::Usage a, b, sim;
+  a.user_s = 1.0, a.voluntary_switches = 100, a.involuntary_switches = 7, a.max_rss_kb = 10;
+  b.system_s = 2.0, b.voluntary_switches = 50, b.involuntary_switches = 3, b.max_rss_kb = 30;
+  sim.voluntary_switches = 9, sim.max_rss_kb = 20;
+  const auto j = cl::usage_json({{"agent 1", a}, {"agent 2", b}, {"sim", sim}});
+  EXPECT_EQ(j["agent"]["count"], 2);
+  EXPECT_EQ(j["agent"]["voluntary_switches"], 150);
+  EXPECT_EQ(j["agent"]["involuntary_switches"], 10);
+  EXPECT_DOUBLE_EQ(j["agent"]["cpu_s_total"].get<double>(), 3.0);
+  EXPECT_DOUBLE_EQ(j["agent"]["cpu_s_max"].get<double>(), 2.0);
+  EXPECT_EQ(j["agent"]["max_rss_kb_max"], 30);
+  EXPECT_EQ(j["sim"]["voluntary_switches"], 9);
+  EXPECT_EQ(j["sim"]["involuntary_switches"], 0);
+}

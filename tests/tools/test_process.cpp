@@ -86,6 +86,16 @@ TEST(LaunchChild, ReportsExitStatusAndSignal) {
   EXPECT_THAT(segv.status().describe(), HasSubstr("killed by SIGSEGV"));
 }
 
+// A child that sleeps ten times waits ten times at least: each wait is a
+// voluntary context switch in its rusage.
+TEST(LaunchChild, UsageCountsTheChildsWaits) {
+  Sink sink;
+  cl::Team team(sink.fd.get(), sink.fd.get());
+  auto& sleeper = team.spawn(sh("sleeper", "for i in 1 2 3 4 5 6 7 8 9 10; do sleep 0.01; done"));
+  run_to_end(team);
+  EXPECT_GE(sleeper.usage().voluntary_switches, 10);
+}
+
 TEST(LaunchChild, SpawnOfMissingExecutableThrows) {
   try {
     (void)cl::Child::spawn({"ghost", {"/nonexistent/continuum-ghost"}, {}});

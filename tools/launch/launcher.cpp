@@ -652,8 +652,11 @@ nlohmann::json usage_json(const std::vector<std::pair<std::string, Usage>>& usag
   nlohmann::json j = nlohmann::json::object();
   for (auto& [kind, v] : by_kind) {
     double total = 0.0, busiest = 0.0;
+    long voluntary = 0, involuntary = 0;
     std::vector<long> rss;
     for (const Usage& u : v) {
+      voluntary += u.voluntary_switches;
+      involuntary += u.involuntary_switches;
       total += u.cpu_s();
       busiest = std::max(busiest, u.cpu_s());
       rss.push_back(u.max_rss_kb);
@@ -663,7 +666,9 @@ nlohmann::json usage_json(const std::vector<std::pair<std::string, Usage>>& usag
                {"cpu_s_total", total},
                {"cpu_s_max", busiest},
                {"max_rss_kb_max", rss.back()},
-               {"max_rss_kb_median", rss[rss.size() / 2]}};
+               {"max_rss_kb_median", rss[rss.size() / 2]},
+               {"voluntary_switches", voluntary},
+               {"involuntary_switches", involuntary}};
   }
   return j;
 }

@@ -257,8 +257,9 @@ struct RunResult {
   std::vector<std::pair<std::string, Usage>> usage;            ///< name -> what it used
 };
 /// Per process kind ("agent", "sim", "monitor", "discovery": a name's first
-/// word): count, CPU seconds (total, and of the busiest process) and peak RSS
-/// (largest and median, kB).
+/// word): count, CPU seconds (total, and of the busiest process), peak RSS
+/// (largest and median, kB) and context switches (voluntary and involuntary, summed
+/// over the kind's processes and all their threads).
 nlohmann::json usage_json(const std::vector<std::pair<std::string, Usage>>& usage);
 nlohmann::json result_json(const RunResult& r);
 

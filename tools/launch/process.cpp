@@ -30,6 +30,8 @@ Usage usage_from(const struct rusage& ru) {
   u.system_s =
       static_cast<double>(ru.ru_stime.tv_sec) + 1e-6 * static_cast<double>(ru.ru_stime.tv_usec);
   u.max_rss_kb = ru.ru_maxrss;  // kilobytes on Linux
+  u.voluntary_switches = ru.ru_nvcsw;
+  u.involuntary_switches = ru.ru_nivcsw;
   return u;
 }
 

@@ -78,6 +78,8 @@ struct Usage {
   double user_s = 0.0;
   double system_s = 0.0;
   long max_rss_kb = 0;
+  long voluntary_switches = 0;    ///< waits for a resource (a sample, a lock): the wake-ups
+  long involuntary_switches = 0;  ///< preemptions by the scheduler
   double cpu_s() const { return user_s + system_s; }
 };
 
