@@ -113,7 +113,8 @@ void FlightStack::enter_mode(FlightMode m, double t_s, const vehicle::StateEstim
   }
 }
 
-bool FlightStack::touchdown(double t_s, double dt_s, const vehicle::StateEstimate& est, double descent_m_s) {
+bool FlightStack::touchdown(double t_s, double dt_s, const vehicle::StateEstimate& est,
+                            double descent_m_s) {
   return land_.update(mocap_age_s_ <= cp_.mocap_reset_s, t_s - modes_.mode_since_s(), dt_s,
                       est.velocity_m_s.z(), descent_m_s);
 }
@@ -176,8 +177,8 @@ vehicle::VehicleSetpoint FlightStack::update(double t_s, const vehicle::Odometry
   return sp;
 }
 
-vehicle::VehicleSetpoint FlightStack::decide(double t_s, double dt, const vehicle::StateEstimate& est,
-                                    double mocap_age) {
+vehicle::VehicleSetpoint FlightStack::decide(double t_s, double dt,
+                                             const vehicle::StateEstimate& est, double mocap_age) {
   mocap_age_s_ = mocap_age;
 
   // Mocap lost for longer than the estimator can bridge: nothing tells the
@@ -196,8 +197,16 @@ vehicle::VehicleSetpoint FlightStack::decide(double t_s, double dt, const vehicl
   switch (modes_.mode()) {
     case FlightMode::kTakeoff:
       if (!takeoff_started_ && est.valid) start_takeoff(t_s, est);
-      in.takeoff_complete = takeoff_started_ && t_s - takeoff_t0_s_ >= takeoff_profile_.T &&
-                            (est.position_m - takeoff_profile_.pf).norm() <= cp_.hold_tolerance_m;
+      if (takeoff_started_ && t_s - takeoff_t0_s_ >= takeoff_profile_.T) {
+        const bool settled = (est.position_m - takeoff_profile_.pf).norm() <= cp_.hold_tolerance_m;
+        // The plan starts at t0 for the whole team, at rest at each vehicle's
+        // hold point, so the take-off's setpoint and the plan's first one
+        // coincide: a vehicle the wind holds beyond the tolerance joins on
+        // time, since waiting would only leave it behind a plan (and
+        // in-neighbours) that move on without it.
+        const bool plan_due = modes_.mission_pending() && t0_s_ && t_s >= *t0_s_;
+        in.takeoff_complete = settled || plan_due;
+      }
       break;
     case FlightMode::kMission:
       if (t0_s_) {

@@ -24,6 +24,9 @@ class ModeMachine {
  public:
   FlightMode mode() const { return mode_; }
   double mode_since_s() const { return since_s_; }
+  /// start_mission came before the take-off completed: the take-off goes on
+  /// to the mission.
+  bool mission_pending() const { return mission_pending_; }
 
   /// Applies a command at time t_s; returns false (and changes nothing) if the
   /// command is not valid in the current mode:
