@@ -18,6 +18,7 @@
 
 #include "continuum/dds/dds.hpp"
 #include "continuum/dds/grants.hpp"
+#include "continuum/monitor/report.hpp"
 #include "continuum/monitor/session.hpp"
 #include "continuum/node/preamble.hpp"
 #include "continuum/record/mcap_writer.hpp"
@@ -185,6 +186,8 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "continuum-monitor: %s\n", e.what());
     return 2;
   }
+  if (const std::string line = cm::preflight_line(session->evaluator()); !line.empty())
+    std::fprintf(stderr, "continuum-monitor: %s\n", line.c_str());
   cm::MonitorRunOptions run;
   run.domain = common.domain;
   run.security = common.security;

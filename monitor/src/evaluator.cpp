@@ -4,6 +4,7 @@
 #include <cmath>
 #include <stdexcept>
 
+#include "continuum/local_comm.hpp"
 #include "continuum/safety.hpp"
 
 namespace continuum::monitor {
@@ -47,8 +48,21 @@ Evaluator::Evaluator(const TeamConfig& cfg) : cfg_(cfg), dim_(cfg.team.dimension
     formation_ = std::make_unique<Formation>(cfg_);
     leaders_ = formation_->leader_ids();
     plan_ = std::make_unique<PlanTrajectory>(cfg_.plan, *formation_);
-    lambda_min_ = theorem1(*formation_, cfg_.team.epsilon_m, cfg_.team.delta_m).lambda_min;
     planned_sigma_ = plan_->min_singular_value().value;
+    bool feasible = false;
+    local_bound_ = cfg_.team.follower_mode == FollowerMode::kLocal;
+    if (local_bound_) {
+      // A local follower is as far from r_HT as its in-neighbours' errors
+      // propagate, so delta does not bound it; the vehicles' own delta_l does.
+      const LocalTheorem1 lt = local_theorem1(*formation_, cfg_.team.epsilon_m, delta_local_m());
+      lambda_min_ = lt.lambda_min;
+      feasible = lt.feasible;
+    } else {
+      const Theorem1 t = theorem1(*formation_, cfg_.team.epsilon_m, cfg_.team.delta_m);
+      lambda_min_ = t.lambda_min;
+      feasible = t.feasible;
+    }
+    plan_satisfies_ = feasible && planned_sigma_ >= lambda_min_;
   }
 
   const auto& arrive = plan_->waypoint_times();

@@ -141,6 +141,14 @@ nlohmann::json report_json(const Evaluator& ev, const Judge& j, const RunInfo& r
   o["delta_m"] = ev.delta_m();
   o["D_l_m"] = ev.D_l_m();
   o["lambda_min"] = num(ev.lambda_min());
+  // How lambda_min was found: with delta, or (local mode) with the propagated bound.
+  o["lambda_min_bound"] = ev.has_formation()
+                              ? nlohmann::json(ev.local_bound() ? "local_propagated" : "delta")
+                              : nlohmann::json(nullptr);
+  o["delta_local_m"] =
+      ev.local_bound() ? nlohmann::json(ev.delta_local_m()) : nlohmann::json(nullptr);
+  o["plan_satisfies_theorem1"] =
+      ev.has_formation() ? nlohmann::json(ev.plan_satisfies_theorem1()) : nlohmann::json(nullptr);
   const SingularRecord& s = j.min_singular_value();
   const bool has_sigma = std::isfinite(s.value);
   o["min_singular_value"] = {
@@ -201,6 +209,21 @@ nlohmann::json report_json(const Evaluator& ev, const Judge& j, const RunInfo& r
   return o;
 }
 
+std::string preflight_line(const Evaluator& ev) {
+  if (!ev.has_formation()) return "";
+  std::string basis =
+      ev.local_bound()
+          ? "local mode, every agent within its propagated bound A_i delta_l, delta_local " +
+                fmt(ev.delta_local_m(), "%.4f") + " m"
+          : "delta " + fmt(ev.delta_m(), "%.4f") + " m";
+  const char* verdict = ev.plan_satisfies_theorem1() ? "satisfied"
+                        : ev.local_bound()           ? "UNSAFE IN LOCAL MODE"
+                                                     : "not satisfied";
+  return "Theorem 1 before the flight (" + basis + "): lambda_min " + fmt(ev.lambda_min(), "%.4f") +
+         ", planned min sigma_min(Q) " + fmt(ev.planned_min_singular_value(), "%.4f") + ": " +
+         verdict;
+}
+
 std::string report_text(const Evaluator& ev, const Judge& j, const RunInfo& run, const Verdict& v) {
   std::ostringstream os;
   os << "continuum-monitor: " << ev.ids().size() << " agent(s), " << j.samples()
@@ -208,7 +231,9 @@ std::string report_text(const Evaluator& ev, const Judge& j, const RunInfo& run,
      << fmt(j.last_plan_time_s(), "%.3f") << "] s of " << fmt(ev.plan_duration_s(), "%.3f")
      << " s, positions from " << to_string(run.source) << "\n";
   os << "epsilon " << fmt(ev.epsilon_m(), "%.3f") << " m, delta " << fmt(ev.delta_m(), "%.3f")
-     << " m, D_l " << fmt(ev.D_l_m(), "%.3f") << " m\n\n";
+     << " m, D_l " << fmt(ev.D_l_m(), "%.3f") << " m\n";
+  if (ev.has_formation()) os << preflight_line(ev) << "\n";
+  os << "\n";
   os << pad("constraint", 18) << pad("status", 16) << pad("worst (m)", 11) << pad("t (s)", 10)
      << pad("tau (s)", 10) << pad("agent", 7) << "violated (s)\n";
   for (Constraint c : kConstraints) {

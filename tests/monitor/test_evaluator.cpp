@@ -2,8 +2,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
+#include "continuum/local_comm.hpp"
 #include "continuum/monitor/evaluator.hpp"
+#include "continuum/monitor/report.hpp"
 #include "continuum/safety.hpp"
 #include "fixture.hpp"
 
@@ -255,4 +258,49 @@ TEST(Evaluator, ObstacleClearanceIn3DIsFromTheBox) {
   const cm::ObstacleClearance none = cm::obstacle_clearance({}, Eigen::Vector3d::Zero(), 0.28);
   EXPECT_EQ(none.index, -1);
   EXPECT_TRUE(std::isinf(none.margin_m));
+}
+
+namespace {
+continuum::TeamConfig config_file(const std::string& name) {
+  return continuum::load_team_config(std::string(CONTINUUM_SOURCE_DIR) + "/config/" + name);
+}
+}  // namespace
+
+// The pre-flight verdict of a local-mode team is continuum-plan check's: Theorem 1
+// with every agent's propagated bound A_i delta_l, not with delta.
+TEST(EvaluatorPreflight, LocalTeamWhoseBoundFitsIsJudgedWithThePropagatedBound) {
+  const cm::Evaluator ev(config_file("team12_local.yaml"));
+  ASSERT_TRUE(ev.local_bound());
+  EXPECT_DOUBLE_EQ(ev.delta_local_m(), 0.4);
+  EXPECT_DOUBLE_EQ(ev.lambda_min(),
+                   continuum::local_theorem1(*ev.formation(), 0.28, 0.4).lambda_min);
+  EXPECT_TRUE(ev.plan_satisfies_theorem1());
+  const std::string line = cm::preflight_line(ev);
+  EXPECT_NE(line.find("local mode"), std::string::npos) << line;
+  EXPECT_NE(line.find("delta_local 0.4000 m"), std::string::npos) << line;
+  EXPECT_NE(line.find(": satisfied"), std::string::npos) << line;
+}
+
+TEST(EvaluatorPreflight, PapersLocalFlightIsUnsafeInLocalMode) {
+  // delta 0.40 m fits Theorem 1 for the paper's plan (lambda_min 0.7872 <= 0.788);
+  // the propagated bound (A = 2 + 1/sqrt 3) needs 1.9807: the reference itself fails.
+  const cm::Evaluator ev(config_file("five_agent_local_wind.yaml"));
+  ASSERT_TRUE(ev.local_bound());
+  EXPECT_NEAR(ev.lambda_min(), 1.9807, 1e-4);
+  EXPECT_LT(continuum::theorem1(*ev.formation(), 0.28, 0.4).lambda_min,
+            ev.planned_min_singular_value());
+  EXPECT_FALSE(ev.plan_satisfies_theorem1());
+  const std::string line = cm::preflight_line(ev);
+  EXPECT_NE(line.find("UNSAFE IN LOCAL MODE"), std::string::npos) << line;
+}
+
+TEST(EvaluatorPreflight, GlobalTeamsVerdictIsThePapers) {
+  const cm::Evaluator ev(config_file("five_agent.yaml"));
+  EXPECT_FALSE(ev.local_bound());
+  EXPECT_DOUBLE_EQ(ev.lambda_min(), continuum::theorem1(*ev.formation(), 0.28, 0.4).lambda_min);
+  EXPECT_TRUE(ev.plan_satisfies_theorem1());
+  const std::string line = cm::preflight_line(ev);
+  EXPECT_NE(line.find("(delta 0.4000 m)"), std::string::npos) << line;
+  EXPECT_NE(line.find(": satisfied"), std::string::npos) << line;
+  EXPECT_EQ(cm::preflight_line(cm::Evaluator(config_file("single_square.yaml"))), "");
 }

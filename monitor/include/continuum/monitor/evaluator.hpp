@@ -107,7 +107,18 @@ class Evaluator {
   double epsilon_m() const { return cfg_.team.epsilon_m; }
   double delta_m() const { return cfg_.team.delta_m; }
   double D_l_m() const { return cfg_.team.delta_m + cfg_.team.epsilon_m; }
-  double lambda_min() const { return lambda_min_; }  ///< NaN for a single vehicle
+  /// Theorem 1's lambda_min (NaN for a single vehicle). A local-mode team is
+  /// judged as continuum-plan check judges it: with every agent's propagated
+  /// bound A_i delta_l (local_theorem1), not with delta.
+  double lambda_min() const { return lambda_min_; }
+  /// lambda_min comes from the propagated local bound (follower_mode local).
+  bool local_bound() const { return local_bound_; }
+  /// delta_l of the local bound (team.delta_local, else team.delta; m).
+  double delta_local_m() const { return cfg_.team.local_delta_m(); }
+  /// Before the flight: the deviation bounds fit the reference (Theorem 1's
+  /// feasibility) and the plan's min sigma_min(Q) is at least lambda_min.
+  /// Always false for a single vehicle.
+  bool plan_satisfies_theorem1() const { return plan_satisfies_; }
   /// min over the plan of sigma_min(Q(t)) (NaN for a single vehicle).
   double planned_min_singular_value() const { return planned_sigma_; }
 
@@ -143,6 +154,8 @@ class Evaluator {
   std::vector<PlanPhase> phases_;
   double lambda_min_ = kNan;
   double planned_sigma_ = kNan;
+  bool local_bound_ = false;
+  bool plan_satisfies_ = false;
 };
 
 /// Which samples are judged: the mission phase. A sample is judged when the

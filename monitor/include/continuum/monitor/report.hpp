@@ -52,6 +52,12 @@ const char* to_string(Verdict::Status s);
 /// with a gap in its record, is incomplete (3).
 Verdict decide(const Evaluator& ev, const Judge& j, const RunInfo& run);
 
+/// The pre-flight line: Theorem 1 for the team and its plan, as continuum-plan
+/// check judges it (a local-mode team with the propagated bound A_i delta_l,
+/// "UNSAFE IN LOCAL MODE" when its plan does not fit it); empty for a single
+/// vehicle.
+std::string preflight_line(const Evaluator& ev);
+
 /// The summary object (keys in docs/monitor.md).
 nlohmann::json report_json(const Evaluator& ev, const Judge& j, const RunInfo& run,
                            const Verdict& v);
