@@ -128,3 +128,8 @@ TEST(LocalTeam, FiftyAgentsInCalmAirHoldEveryConstraintWithinTheirBound) {
   const Flight f = fly_local(50, kContract50, false, true);
   EXPECT_GT(f.worst_ratio, 0.0);
 }
+
+TEST(LocalTeam, FiftyAgentsInWindHoldEveryConstraintWithinTheirBound) {
+  const Flight f = fly_local(50, kContract50, true, true);
+  EXPECT_GT(f.worst_ratio, 0.0);
+}
