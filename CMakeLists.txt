@@ -42,6 +42,8 @@ add_subdirectory(monitor)
 add_subdirectory(node)
 add_subdirectory(record)
 add_subdirectory(tools)
+# The Python module (python/, docs/python.md).
+add_subdirectory(python)
 add_subdirectory(bench)
 add_subdirectory(tests)
 

@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
 """Checks that every #include in the tree stands on its own floor or a lower one
 (shared/design/house.md, docs/architecture.md): core 1; dds, vehicle and record 2; the role
-libraries 3; the shared node library; the node executables and tools 4; bench, tests
-and fuzz 5. Two folders of one floor never include each other.
+libraries 3; the shared node library; the node executables and tools 4; bench, tests,
+fuzz and the Python module 5. Two folders of one floor never include each other.
 
   check_floors.py SOURCE_DIR      exit 0 when clean, 1 listing each upward include
 """
@@ -17,7 +17,7 @@ FOLDERS = [
     ("agent", 3), ("simulator", 3), ("monitor", 3),
     ("node", 3.5),
     ("agent/node", 4), ("simulator/node", 4), ("monitor/node", 4), ("tools", 4),
-    ("bench", 5), ("tests", 5), ("fuzz", 5),
+    ("bench", 5), ("tests", 5), ("fuzz", 5), ("python", 5),
 ]
 # What `#include "continuum/<dir>/..."` names; a bare "continuum/x.hpp" is core's.
 INCLUDE_DIRS = {"dds": "dds", "vehicle": "vehicle", "agent": "agent", "sim": "simulator",

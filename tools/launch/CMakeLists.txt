@@ -13,7 +13,8 @@ target_compile_definitions(continuum_launchlib PRIVATE
 
 # The launcher's DDS side: its checks before anything starts, the mission
 # sender and the run of a team.
-add_library(continuum_launchnode preflight.cpp mission_sender.cpp team_run.cpp team_flight.cpp)
+add_library(continuum_launchnode preflight.cpp mission_sender.cpp team_run.cpp team_flight.cpp
+                                 launch_team.cpp)
 target_link_libraries(continuum_launchnode PUBLIC continuum_launchlib continuum_dds
                       PRIVATE continuum_pkilib)
 target_compile_options(continuum_launchnode PRIVATE ${CONTINUUM_WARNINGS})

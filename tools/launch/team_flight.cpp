@@ -216,9 +216,8 @@ int Launcher::tear_down(Run& r, const std::string& bin_dir) {
     r.result.usage.emplace_back(c->name(), c->usage());
   }
   r.result.exit_status = code;
-  if (opt_.json) {
-    std::cout << result_json(r.result).dump(2) << std::endl;
-  } else {
+  result_ = r.result;
+  if (!opt_.json) {
     std::string how;
     for (const auto& [name, desc] : r.result.processes)
       how += (how.empty() ? "" : "; ") + name + " " + desc;

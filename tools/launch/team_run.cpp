@@ -31,10 +31,14 @@ std::string operator_dir(const std::string& pki) {
 }
 
 Launcher::Launcher(const Options& opt, TeamConfig cfg, SignalWatch& signals)
+    : Launcher(opt, std::move(cfg), signals, opt.json ? STDERR_FILENO : STDOUT_FILENO,
+               STDERR_FILENO) {}
+
+Launcher::Launcher(const Options& opt, TeamConfig cfg, SignalWatch& signals, int out_fd, int err_fd)
     : opt_(opt),
       cfg_(std::move(cfg)),
       signals_(signals),
-      team_(opt.json ? STDERR_FILENO : STDOUT_FILENO, STDERR_FILENO),
+      team_(out_fd, err_fd),
       grace_(
           std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(opt.grace_s))) {
 }

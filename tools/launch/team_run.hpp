@@ -28,10 +28,15 @@ namespace continuum::launch {
 class Launcher {
  public:
   Launcher(const Options& opt, TeamConfig cfg, SignalWatch& signals);
+  /// out_fd / err_fd: where the children's stdout and stderr lines and the
+  /// launcher's own lines go (Team).
+  Launcher(const Options& opt, TeamConfig cfg, SignalWatch& signals, int out_fd, int err_fd);
 
   /// The whole run on `domain` (locked by the caller); the launcher's exit status.
   int run(int domain, const std::string& bin_dir, const std::string& dds_profile,
           const Deployment& dep);
+  /// What --json prints, once run() has returned.
+  const RunResult& result() const { return result_; }
 
  private:
   using StateReader = dds::Reader<msg::AgentState, msg::AgentStatePubSubType>;
@@ -91,6 +96,7 @@ class Launcher {
   Team team_;
   Clock::duration grace_;
   bool interrupted_ = false;
+  RunResult result_;
 };
 
 /// The operator's identity directory in `pki` (empty: unsecured), the only

@@ -1,0 +1,202 @@
+"""What a check and a flight return, and read_log (pure Python over numpy)."""
+import copy
+import csv
+import re
+
+from .errors import LaunchError
+
+__all__ = ["CheckResult", "Flight", "Log", "read_log"]
+
+
+class CheckResult:
+    """The pre-flight check of a team (`continuum-plan check`).
+
+    Attributes are the check's figures (None where Theorem 1 does not apply, a
+    single vehicle): D_s, D_b, D_l, delta_max, lambda_min (m, m, m, m, -),
+    sigma_min and sigma_min_time (the smallest singular value of Q along the
+    plan and when, s), satisfied (the Theorem 1 verdict, obstacles and local
+    mode included), applicable, weights, local_comm_amplification and
+    local_comm_bound (the local-communication bound on global deviation, m).
+    to_dict() is `continuum-plan check --json`; str() is its text.
+    """
+
+    def __init__(self, report, text):
+        self._d = report
+        self.text = text
+        g = report.get
+        self.applicable = g("theorem1_applicable")
+        self.D_s, self.D_b, self.D_l = g("D_s"), g("D_b"), g("D_l")
+        self.delta_max, self.lambda_min = g("delta_max"), g("lambda_min")
+        self.sigma_min, self.sigma_min_time = g("min_singular_value"), g("min_singular_value_time")
+        self.satisfied = g("plan_safe", g("theorem1_satisfied")) if self.applicable else True
+        self.theorem1_satisfied = g("theorem1_satisfied")
+        self.weights = {int(f): {int(n): w for n, w in row.items()}
+                        for f, row in g("weights", {}).items()}
+        self.local_comm_amplification = g("local_comm_amplification")
+        self.local_comm_bound = g("local_comm_global_deviation_bound")
+        self.plan_duration_s = g("plan_duration_s")
+        self.leaders, self.followers = g("leaders"), g("followers")
+
+    def to_dict(self):
+        """The object `continuum-plan check --json` prints, key for key."""
+        return copy.deepcopy(self._d)
+
+    def __bool__(self):
+        return bool(self.satisfied)
+
+    def __str__(self):
+        return self.text
+
+    def __repr__(self):
+        return (f"<CheckResult satisfied={self.satisfied} lambda_min={self.lambda_min} "
+                f"sigma_min={self.sigma_min}>")
+
+
+class Constraint:
+    """One constraint of a flight: held, its worst margin (m), when (s) and which agent."""
+
+    def __init__(self, name, d):
+        self.name = name
+        self.held = d.get("held")
+        self.worst_margin = d.get("worst_margin_m")
+        self.time = d.get("worst_time_s", d.get("time_s"))
+        self.agent = d.get("worst_agent", d.get("agent"))
+        self.raw = d
+
+    def __repr__(self):
+        return (f"<Constraint {self.name} held={self.held} worst_margin={self.worst_margin} "
+                f"time={self.time} agent={self.agent}>")
+
+
+class Log:
+    """A monitor CSV log as arrays: times (T,), agents (N,), and per agent and time
+    positions, estimated, desired (global r_HT), local_desired (T, N, 3), and
+    every numeric column in columns[name] (T, N); NaN where an agent has no row."""
+
+    def __init__(self, path):
+        import numpy as np
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+        self.path = path
+        self.times = np.array(sorted({float(r["time_s"]) for r in rows}))
+        self.agents = np.array(sorted({int(r["agent"]) for r in rows}))
+        t_index = {t: i for i, t in enumerate(self.times)}
+        a_index = {a: i for i, a in enumerate(self.agents)}
+        shape = (len(self.times), len(self.agents))
+        names = [k for k in (rows[0].keys() if rows else [])
+                 if k not in ("time_s", "agent", "phase", "mode_name")]
+        self.columns = {k: np.full(shape, np.nan) for k in names}
+        self.phase = np.full(shape, "", dtype=object)
+        self.mode_name = np.full(shape, "", dtype=object)
+        for r in rows:
+            i, j = t_index[float(r["time_s"])], a_index[int(r["agent"])]
+            for k in names:
+                self.columns[k][i, j] = float(r[k])
+            self.phase[i, j] = r["phase"]
+            self.mode_name[i, j] = r["mode_name"]
+
+        def xyz(prefix):
+            return np.stack([self.columns[f"{prefix}_{c}_m"] for c in "xyz"], axis=-1)
+        self.positions = xyz("true")
+        self.estimated = xyz("est")
+        self.desired = xyz("global_desired")
+        self.local_desired = xyz("local_desired")
+
+
+def read_log(path):
+    """Reads a monitor CSV log (continuum-launch --log, Team.fly) into a Log of numpy arrays."""
+    return Log(path)
+
+
+def _deviation(d):
+    return {k: d.get(k) for k in ("mean", "std", "max", "samples")}
+
+
+class Flight:
+    """A flight of a team (`continuum-launch`): held, constraints, per-agent
+    deviation statistics (m), real_time_factor, to_dict() (`continuum-launch
+    --json`), and the trajectories of its CSV log: times (T,), positions and
+    desired (T, N, 3), agents (N,), with log the whole Log."""
+
+    def __init__(self, result, log_path, tmp=None):
+        self._d = result
+        self._tmp = tmp
+        self.log_path = log_path
+        mon = result.get("monitor") or {}
+        self.held = mon.get("held")
+        self.exit_status = result.get("exit_status")
+        self.outcome = result.get("outcome")
+        self.sim_time_s = result.get("sim_time_s")
+        self.wall_time_s = result.get("wall_time_s")
+        self.real_time_factor = result.get("real_time_factor")
+        self.domain = result.get("domain")
+        self.min_singular_value = mon.get("min_singular_value")
+        self.constraints = {n: Constraint(n, c) for n, c in (mon.get("constraints") or {}).items()}
+        self.deviations = {int(a): {k: _deviation(v.get(k, {}))
+                                    for k in ("local_deviation", "global_deviation")}
+                           for a, v in (result.get("agents") or {}).items()}
+        self._log = None
+
+    @property
+    def log(self):
+        """The flight's CSV log as a Log (read on first use)."""
+        if self._log is None:
+            self._log = read_log(self.log_path)
+        return self._log
+
+    @property
+    def times(self):
+        return self.log.times
+
+    @property
+    def positions(self):
+        return self.log.positions
+
+    @property
+    def desired(self):
+        return self.log.desired
+
+    @property
+    def agents(self):
+        return self.log.agents
+
+    def worst_margins(self):
+        """{constraint: worst margin (m)}."""
+        return {n: c.worst_margin for n, c in self.constraints.items()}
+
+    def to_dict(self):
+        """The object `continuum-launch --json` prints, key for key."""
+        return copy.deepcopy(self._d)
+
+    def __repr__(self):
+        return (f"<Flight held={self.held} outcome={self.outcome} sim_time_s={self.sim_time_s} "
+                f"real_time_factor={self.real_time_factor}>")
+
+
+_GROUP = re.compile(r"((?:\d+ )*\d+)(?: \.\.\. and \d+ more)? \(([^)]+)\)")
+
+
+def _agents_named(lines):
+    """Agent ids a startup line names ("...; missing 3 4 (not matched), 5 (not started)")."""
+    for line in reversed(lines):
+        if "agents up," in line and ";" in line:
+            tail = line.split(";", 1)[1]
+            return sorted({int(i) for ids, _ in _GROUP.findall(tail) for i in ids.split()})
+    return []
+
+
+def _flight_or_raise(exit_status, refusal, result, log_path, output_path, tmp):
+    """The module's end of Team.fly: a Flight, or LaunchError with the launcher's words."""
+    output = ""
+    if output_path:
+        with open(output_path, errors="replace") as f:
+            output = f.read()
+    if refusal:
+        raise LaunchError("continuum-launch: " + refusal, exit_status, None, (), None, output)
+    outcome = result.get("outcome") if result else None
+    if outcome in ("flight_ended", "agent_failed"):
+        return Flight(result, log_path, tmp)
+    lines = [l for l in output.splitlines() if l.startswith("continuum-launch: ")]
+    agents = _agents_named(lines)
+    message = "\n".join(lines[-6:]) if lines else f"continuum-launch: {outcome}"
+    raise LaunchError(message, exit_status, outcome, agents, result, output)
