@@ -4,6 +4,7 @@
 
 #include <pybind11/numpy.h>
 #include <pybind11/stl.h>
+#include <pybind11/stl/filesystem.h>
 #include <yaml-cpp/yaml.h>
 
 #include <fstream>
@@ -284,8 +285,8 @@ Make one with Team.load, Team.generate or continuum.design; with_overrides
 returns a changed copy.)")
       .def_static(
           "load",
-          [](const std::string& path, const pyb::object& o) {
-            return Team::load(path, overrides(o));
+          [](const std::filesystem::path& path, const pyb::object& o) {
+            return Team::load(path.string(), overrides(o));
           },
           arg("path"), arg("overrides") = pyb::none(),
           "Loads and validates a team configuration (YAML), with optional overrides ({key.path: "
@@ -310,7 +311,10 @@ returns a changed copy.)")
           arg("overrides"),
           "A new team with these overrides after the team's own ({key.path: value}, as --set).")
       .def(
-          "save", [](const Team& t, const std::string& path) { write_text(path, team_yaml(t)); },
+          "save",
+          [](const Team& t, const std::filesystem::path& path) {
+            write_text(path.string(), team_yaml(t));
+          },
           arg("path"),
           "Writes the team's YAML to `path` (the file as it is, or with the overrides applied).")
       .def("check", &check,
