@@ -12,10 +12,10 @@ starts the real simulator, agents and monitor over DDS. docs/python.md.
 """
 from .errors import (ConfigError, ContinuumError, GenerateError, LaunchError, NoSafePlanError,
                      UnfitError)
-from .results import CheckResult, Constraint, Flight, Log, read_log
+from .results import CheckResult, Constraint, Flight, LiveRun, Log, Sample, read_log
 from ._continuum import Team, bin_dir, config_dir, source_dir
 
-__all__ = ["Team", "CheckResult", "Flight", "Constraint", "Log", "read_log", "design", "config",
+__all__ = ["Team", "CheckResult", "Flight", "Constraint", "Log", "LiveRun", "Sample", "read_log", "design", "config",
            "bin_dir", "config_dir", "ContinuumError", "ConfigError", "GenerateError",
            "UnfitError", "NoSafePlanError", "LaunchError"]
 
@@ -68,10 +68,25 @@ def _fly(self, interface=None, realtime=False, seed=None, record=None, timeout=N
     raises KeyboardInterrupt.
     """
     from . import _continuum
-    flight = _continuum._fly(self, interface, realtime, seed, os_fspath(record), timeout,
-                             os_fspath(log), domain, startup_timeout, _sets(overrides),
-                             verbose)
-    return flight
+    return _continuum._Run(self, interface, realtime, seed, os_fspath(record), timeout,
+                           os_fspath(log), domain, startup_timeout, _sets(overrides),
+                           verbose).finish()
+
+
+def _launch(self, interface=None, realtime=False, seed=None, record=None, timeout=None,
+            log=None, domain=None, startup_timeout=None, overrides=None, verbose=False,
+            poll_s=0.05):
+    """Starts the team as fly() does and returns a LiveRun at once: use it as
+    `with team.launch(...) as run:` and iterate over it for the monitor's samples
+    while the team flies (continuum.Sample: time, positions, margins, ...);
+    run.stop() tears the team down, run.flight is the Flight once it has ended.
+    Leaving the with block stops a team still flying.
+    """
+    from . import _continuum
+    from .results import LiveRun
+    run = _continuum._Run(self, interface, realtime, seed, os_fspath(record), timeout,
+                          os_fspath(log), domain, startup_timeout, _sets(overrides), verbose)
+    return LiveRun(run, poll_s)
 
 
 def os_fspath(p):
@@ -92,3 +107,4 @@ def _sets(overrides):
 
 
 Team.fly = _fly
+Team.launch = _launch

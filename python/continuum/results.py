@@ -5,7 +5,7 @@ import re
 
 from .errors import LaunchError
 
-__all__ = ["CheckResult", "Flight", "Log", "read_log"]
+__all__ = ["CheckResult", "Flight", "Log", "LiveRun", "Sample", "read_log"]
 
 
 class CheckResult:
@@ -200,3 +200,109 @@ def _flight_or_raise(exit_status, refusal, result, log_path, output_path, tmp):
     agents = _agents_named(lines)
     message = "\n".join(lines[-6:]) if lines else f"continuum-launch: {outcome}"
     raise LaunchError(message, exit_status, outcome, agents, result, output)
+
+
+class Sample:
+    """One state tick of the monitor's log while the team flies: time (s), plan_time
+    (s), phase, agents (N,), positions, desired (global r_HT) and local_desired
+    (N, 3, m), and margins: {containment, collision, local_deviation,
+    global_deviation: the smallest over the judged agents (m), None before judging}."""
+
+    _MARGINS = {"containment": "containment_margin_m", "collision": "collision_margin_m",
+                "local_deviation": "local_margin_m", "global_deviation": "global_margin_m"}
+
+    def __init__(self, rows):
+        import numpy as np
+        self.time = float(rows[0]["time_s"])
+        self.plan_time = float(rows[0]["plan_time_s"])
+        self.phase = rows[0]["phase"]
+        self.agents = np.array([int(r["agent"]) for r in rows])
+        self.modes = [r["mode_name"] for r in rows]
+
+        def xyz(prefix):
+            return np.array([[float(r[f"{prefix}_{c}_m"]) for c in "xyz"] for r in rows])
+        self.positions = xyz("true")
+        self.desired = xyz("global_desired")
+        self.local_desired = xyz("local_desired")
+        judged = [r for r in rows if r["judged"] == "1"]
+        self.margins = {}
+        for name, col in self._MARGINS.items():
+            vals = [float(r[col]) for r in judged]
+            vals = [v for v in vals if v == v]
+            self.margins[name] = min(vals) if vals else None
+
+    def __repr__(self):
+        return f"<Sample t={self.time:.3f} s phase={self.phase} margins={self.margins}>"
+
+
+class LiveRun:
+    """A team flying (Team.launch): iterate for its Samples, stop() to tear it down;
+    flight is the Flight once the run has ended (None before). A context manager:
+    leaving the with block stops the team if it still flies and waits for the end."""
+
+    def __init__(self, run, poll_s=0.05):
+        self._run = run
+        self._poll_s = poll_s
+        self.flight = None
+        self._error = None
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, kind, value, tb):
+        if self.flight is None and self._error is None:
+            self._run.stop()
+            try:
+                self._end()
+            except Exception:
+                if kind is None:
+                    raise
+        return False
+
+    def stop(self):
+        """Tears the team down (the launcher's Ctrl-C) and waits for the end; the Flight,
+        or None when the flight did not end (the launcher's interrupted outcome)."""
+        self._run.stop()
+        try:
+            return self._end()
+        except LaunchError as e:
+            self._error = e
+            return None
+
+    def _end(self):
+        if self.flight is None:
+            self.flight = self._run.finish()
+        return self.flight
+
+    def __iter__(self):
+        """The log's samples as the monitor writes them, one per state tick, until the end."""
+        import os
+        path = self._run.log
+        buf, header, rows, tick = "", None, [], None
+        f = None
+        try:
+            while True:
+                ended = self._run.wait(self._poll_s)
+                if f is None and os.path.exists(path):
+                    f = open(path, newline="")
+                chunk = f.read() if f else ""
+                buf += chunk
+                *lines, buf = buf.split("\n")
+                for line in lines:
+                    if header is None:
+                        header = line.split(",")
+                        continue
+                    r = dict(zip(header, next(csv.reader([line]))))
+                    if tick is not None and r["tick"] != tick and rows:
+                        yield Sample(rows)
+                        rows = []
+                    tick = r["tick"]
+                    rows.append(r)
+                if ended and not chunk:
+                    break
+            if rows:
+                yield Sample(rows)
+        finally:
+            if f:
+                f.close()
+        self._end()

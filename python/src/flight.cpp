@@ -95,80 +95,104 @@ class LaunchThread {
   std::thread thread_;  // last: started once the rest exists
 };
 
-// A file descriptor closed at scope exit.
-struct FdGuard {
-  int fd = -1;
-  ~FdGuard() {
-    if (fd >= 0) ::close(fd);
-  }
-};
-
-pyb::object fly(const Team& t, const std::optional<std::string>& interface, bool realtime,
-                std::optional<std::uint64_t> seed, const std::string& record,
-                std::optional<double> timeout, const std::string& log, std::optional<int> domain,
-                std::optional<double> startup_timeout, const std::vector<std::string>& extra,
-                bool verbose) {
-  launch::Options opt;
-  opt.config = t.path;
-  opt.sets = t.sets;
-  if (interface) opt.sets.push_back("vehicle.interface=" + *interface);
-  if (seed) opt.sets.push_back("simulation.seed=" + std::to_string(*seed));
-  opt.sets.insert(opt.sets.end(), extra.begin(), extra.end());
-  opt.time_mode = realtime ? TimeMode::kRealtime : TimeMode::kLockstep;
-  opt.json = true;
-  opt.no_monitor_live = true;
-  opt.bin_dir = bin_dir();
-  opt.domain = domain;
-  if (timeout) opt.timeout_s = *timeout;
-  opt.startup_timeout_s = startup_timeout;
-  opt.record = record;
-  TeamConfig cfg;
-  try {
-    cfg = load_team_config(opt.config, opt.sets);
-  } catch (const yaml::ConfigError& e) {
-    raise_error("ConfigError", e.what());
-  }
-  // The run's own files: the CSV log unless the caller names one, and the
-  // team's output lines unless they go to stderr.
-  auto tmp = std::make_shared<launch::TempDir>("continuum-fly");
-  opt.log = log.empty() ? tmp->path() + "/flight.csv" : log;
-  const std::string output_path = tmp->path() + "/output.log";
-  FdGuard out;
-  if (!verbose) {
-    out.fd = ::open(output_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (out.fd < 0) raise_error("ContinuumError", "cannot write " + output_path);
-  }
-  const launch::LaunchOutput where{verbose ? -1 : out.fd, verbose ? -1 : out.fd};
-
-  std::optional<pyb::error_already_set> interrupt;
-  launch::LaunchEnd end;
-  std::string error;
-  {
-    LaunchThread run(opt, std::move(cfg), where);
-    for (;;) {
-      bool done = false;
-      {
-        pyb::gil_scoped_release nogil;
-        done = run.wait_for(std::chrono::milliseconds(50));
-      }
-      if (done) break;
-      if (PyErr_CheckSignals() != 0) {
-        // A second Ctrl-C cuts the grace short, as in the CLI.
-        interrupt.emplace();
-        pyb::gil_scoped_release nogil;
-        run.interrupt();
-      }
+// A launched run of a team on its LaunchThread, for Team.fly (which waits
+// for it) and Team.launch (whose iterator reads the CSV log meanwhile).
+class Run {
+ public:
+  Run(const Team& t, const std::optional<std::string>& interface, bool realtime,
+      std::optional<std::uint64_t> seed, const std::string& record, std::optional<double> timeout,
+      const std::string& log, std::optional<int> domain, std::optional<double> startup_timeout,
+      const std::vector<std::string>& extra, bool verbose)
+      : tmp_(std::make_shared<launch::TempDir>("continuum-fly")) {
+    opt_.config = t.path;
+    opt_.sets = t.sets;
+    if (interface) opt_.sets.push_back("vehicle.interface=" + *interface);
+    if (seed) opt_.sets.push_back("simulation.seed=" + std::to_string(*seed));
+    opt_.sets.insert(opt_.sets.end(), extra.begin(), extra.end());
+    opt_.time_mode = realtime ? TimeMode::kRealtime : TimeMode::kLockstep;
+    opt_.json = true;
+    opt_.no_monitor_live = true;
+    opt_.bin_dir = bin_dir();
+    opt_.domain = domain;
+    if (timeout) opt_.timeout_s = *timeout;
+    opt_.startup_timeout_s = startup_timeout;
+    opt_.record = record;
+    TeamConfig cfg;
+    try {
+      cfg = load_team_config(opt_.config, opt_.sets);
+    } catch (const yaml::ConfigError& e) {
+      raise_error("ConfigError", e.what());
     }
-    end = run.join();
-    error = run.error();
+    // The run's own files: the CSV log unless the caller names one, and the
+    // team's output lines unless they go to stderr.
+    opt_.log = log.empty() ? tmp_->path() + "/flight.csv" : log;
+    if (!verbose) {
+      output_path_ = tmp_->path() + "/output.log";
+      out_fd_ = ::open(output_path_.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+      if (out_fd_ < 0) raise_error("ContinuumError", "cannot write " + output_path_);
+    }
+    const launch::LaunchOutput where{out_fd_, out_fd_};
+    thread_ = std::make_unique<LaunchThread>(opt_, std::move(cfg), where);
   }
-  if (interrupt) throw std::move(*interrupt);
-  if (!error.empty()) raise_error("LaunchError", pyb::make_tuple(error, launch::kExitFailure));
-  pyb::object result = end.result ? to_python(launch::result_json(*end.result)) : pyb::none();
-  return pyb::module_::import("continuum.results")
-      .attr("_flight_or_raise")(end.exit_status, end.refusal, result, opt.log,
-                                verbose ? std::string() : output_path, pyb::cast(tmp));
-}
+  ~Run() {
+    if (thread_) {
+      pyb::gil_scoped_release nogil;
+      thread_->interrupt();
+      thread_.reset();
+    }
+    if (out_fd_ >= 0) ::close(out_fd_);
+  }
+  Run(const Run&) = delete;
+  Run& operator=(const Run&) = delete;
+
+  const std::string& log() const { return opt_.log; }
+  /// Waits up to `wait_s` (GIL released); true once the run has ended.
+  bool wait(double wait_s) {
+    if (!thread_ || ended_) return true;
+    pyb::gil_scoped_release nogil;
+    ended_ = thread_->wait_for(std::chrono::milliseconds(static_cast<long>(wait_s * 1000.0)));
+    return ended_;
+  }
+  /// Asks the launcher to stop, as a Ctrl-C asks continuum-launch.
+  void stop() {
+    if (!thread_ || ended_) return;
+    pyb::gil_scoped_release nogil;
+    thread_->interrupt();
+  }
+  /// Until the end, handing a Ctrl-C on to the launcher; then the Flight, or
+  /// the exception (KeyboardInterrupt after a Ctrl-C).
+  pyb::object finish() {
+    std::optional<pyb::error_already_set> interrupt;
+    while (!wait(0.05))
+      if (PyErr_CheckSignals() != 0) {
+        interrupt.emplace();  // a second Ctrl-C cuts the grace short, as in the CLI
+        stop();
+      }
+    if (!thread_) raise_error("ContinuumError", "this run has already been finished");
+    launch::LaunchEnd end;
+    {
+      pyb::gil_scoped_release nogil;
+      end = thread_->join();
+    }
+    const std::string error = thread_->error();
+    thread_.reset();
+    if (out_fd_ >= 0) ::close(out_fd_), out_fd_ = -1;
+    if (interrupt) throw std::move(*interrupt);
+    if (!error.empty()) raise_error("LaunchError", pyb::make_tuple(error, launch::kExitFailure));
+    pyb::object result = end.result ? to_python(launch::result_json(*end.result)) : pyb::none();
+    return pyb::module_::import("continuum.results")
+        .attr("_flight_or_raise")(end.exit_status, end.refusal, result, opt_.log, output_path_,
+                                  pyb::cast(tmp_));
+  }
+
+ private:
+  launch::Options opt_;
+  std::shared_ptr<launch::TempDir> tmp_;
+  std::string output_path_;
+  int out_fd_ = -1;
+  bool ended_ = false;
+  std::unique_ptr<LaunchThread> thread_;
+};
 
 }  // namespace
 
@@ -176,9 +200,20 @@ void bind_flight(pyb::module_& m) {
   pyb::class_<launch::TempDir, std::shared_ptr<launch::TempDir>>(
       m, "_TempDir", "A temporary directory, removed when the last reference goes.")
       .def_property_readonly("path", &launch::TempDir::path);
-  m.def("_fly", &fly, arg("team"), arg("interface"), arg("realtime"), arg("seed"), arg("record"),
-        arg("timeout"), arg("log"), arg("domain"), arg("startup_timeout"), arg("overrides"),
-        arg("verbose"));
+  pyb::class_<Run>(m, "_Run", "A launched run of a team (Team.launch, Team.fly).")
+      .def(pyb::init<const Team&, const std::optional<std::string>&, bool,
+                     std::optional<std::uint64_t>, const std::string&, std::optional<double>,
+                     const std::string&, std::optional<int>, std::optional<double>,
+                     const std::vector<std::string>&, bool>(),
+           arg("team"), arg("interface"), arg("realtime"), arg("seed"), arg("record"),
+           arg("timeout"), arg("log"), arg("domain"), arg("startup_timeout"), arg("overrides"),
+           arg("verbose"))
+      .def_property_readonly("log", &Run::log, "The CSV log the monitor writes.")
+      .def("wait", &Run::wait, arg("timeout_s"),
+           "Waits up to timeout_s (the GIL released); True once the run has ended.")
+      .def("stop", &Run::stop, "Asks the launcher to tear the team down (as a Ctrl-C does).")
+      .def("finish", &Run::finish,
+           "Waits for the end; the Flight, or LaunchError / KeyboardInterrupt.");
 }
 
 }  // namespace continuum::py
