@@ -19,7 +19,7 @@ DEB_PACKAGES := $(BUILD_DEB_PACKAGES) python3 python3-matplotlib python3-pytest 
 # client, and debootstrap for the base images when no registry answers.
 DOCKER_DEB_PACKAGES := docker.io debootstrap
 
-.PHONY: all deps deps-build build test test-docker demo bench format clean
+.PHONY: all deps deps-build build install-python test test-docker demo bench format clean
 
 all: build
 
@@ -64,6 +64,10 @@ build: deps $(BUILD)/CMakeCache.txt
 # build's programs and fly the team in containers, serially, after the others
 # (the containers load the whole machine). The image built from source (ctest
 # -L image-from-source) takes longer than the suite's budget: run by hand.
+# The Python module into Debian's dist-packages (docs/python.md).
+install-python: build
+	cmake --install $(BUILD) --component python
+
 test: build
 	cd $(BUILD) && ctest --output-on-failure --timeout 600 -LE 'docker|image-from-source'
 	$(call install_missing,$(DOCKER_DEB_PACKAGES))

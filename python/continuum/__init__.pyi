@@ -52,6 +52,7 @@ class CheckResult:
 
 class Constraint:
     name: str
+    applicable: bool
     held: bool
     worst_margin: float | None
     time: float | None

@@ -53,10 +53,12 @@ class CheckResult:
 
 
 class Constraint:
-    """One constraint of a flight: held, its worst margin (m), when (s) and which agent."""
+    """One constraint of a flight: applicable (obstacle: only with obstacles), held, its
+    worst margin (m), when (s, sim time) and which agent; raw is the monitor's object."""
 
     def __init__(self, name, d):
         self.name = name
+        self.applicable = d.get("applicable", True)
         self.held = d.get("held")
         self.worst_margin = d.get("worst_margin_m")
         self.time = d.get("worst_time_s", d.get("time_s"))
@@ -64,7 +66,7 @@ class Constraint:
         self.raw = d
 
     def __repr__(self):
-        return (f"<Constraint {self.name} held={self.held} worst_margin={self.worst_margin} "
+        return (f"<Constraint {self.name} applicable={self.applicable} held={self.held} worst_margin={self.worst_margin} "
                 f"time={self.time} agent={self.agent}>")
 
 
@@ -161,8 +163,8 @@ class Flight:
         return self.log.agents
 
     def worst_margins(self):
-        """{constraint: worst margin (m)}."""
-        return {n: c.worst_margin for n, c in self.constraints.items()}
+        """{constraint: worst margin (m)} of the applicable constraints."""
+        return {n: c.worst_margin for n, c in self.constraints.items() if c.applicable}
 
     def to_dict(self):
         """The object `continuum-launch --json` prints, key for key."""

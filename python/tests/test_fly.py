@@ -33,7 +33,12 @@ def test_fly_the_paper_team_equals_continuum_launch(tmp_path):
     assert figures(d) == figures(cli)  # exactly: lockstep is repeatable
     assert flight.held is True and flight.exit_status == 0
     assert flight.real_time_factor == d["real_time_factor"] > 0
+    assert sorted(flight.worst_margins()) == ["collision", "containment", "global_deviation",
+                                              "local_deviation"]
     for name, c in flight.constraints.items():
+        assert c.applicable == (name != "obstacle")
+        if not c.applicable:
+            continue
         assert c.held and c.worst_margin == cli["monitor"]["constraints"][name]["worst_margin_m"]
     assert flight.deviations[4]["global_deviation"]["max"] == \
         cli["agents"]["4"]["global_deviation"]["max"]
