@@ -95,7 +95,7 @@ bench: build
 	$(BUILD)/bin/bench_security
 
 format:
-	find core agent simulator monitor dds tools tests bench -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
+	find core agent simulator monitor dds tools tests bench python -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
 
 clean:
 	rm -rf $(BUILD)
