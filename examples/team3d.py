@@ -25,8 +25,10 @@ print(f"lambda_min {check.lambda_min:.4f} <= sigma_min {check.sigma_min:.4f}: {c
 
 # %% Fly in lockstep and compare with the desired positions.
 flight = team.fly()
+# Only where the monitor judges (the plan's flight, not the take-off and landing).
 err = np.linalg.norm(flight.positions - flight.desired, axis=-1)  # (T, N)
+err[flight.log.columns["judged"] != 1] = np.nan
 print(flight)
 print("held", flight.held, "worst margins", flight.worst_margins())
-print("largest deviation from r_HT per agent (m):",
+print("largest deviation from r_HT per agent while judged (m):",
       dict(zip(flight.agents.tolist(), np.nanmax(err, axis=0).round(3).tolist())))

@@ -1,6 +1,6 @@
 # Type stubs of the continuum package (docs/python.md).
 from os import PathLike
-from typing import Any, Mapping, Sequence
+from typing import Any, Iterator, Mapping, Sequence
 
 import numpy as np
 import numpy.typing as npt
@@ -98,6 +98,24 @@ class Flight:
     def worst_margins(self) -> dict[str, float | None]: ...
     def to_dict(self) -> dict[str, Any]: ...
 
+class Sample:
+    time: float
+    plan_time: float
+    phase: str
+    agents: npt.NDArray[np.int64]
+    modes: list[str]
+    positions: npt.NDArray[np.float64]
+    desired: npt.NDArray[np.float64]
+    local_desired: npt.NDArray[np.float64]
+    margins: dict[str, float | None]
+
+class LiveRun:
+    flight: Flight | None
+    def __enter__(self) -> LiveRun: ...
+    def __exit__(self, *exc: Any) -> bool: ...
+    def __iter__(self) -> Iterator[Sample]: ...
+    def stop(self) -> Flight | None: ...
+
 class Team:
     file: str
     overrides: list[str]
@@ -118,6 +136,12 @@ class Team:
             log: str | PathLike[str] | None = None, domain: int | None = None,
             startup_timeout: float | None = None, overrides: Overrides = None,
             verbose: bool = False) -> Flight: ...
+    def launch(self, interface: str | None = None, realtime: bool = False,
+               seed: int | None = None, record: str | PathLike[str] | None = None,
+               timeout: float | None = None, log: str | PathLike[str] | None = None,
+               domain: int | None = None, startup_timeout: float | None = None,
+               overrides: Overrides = None, verbose: bool = False,
+               poll_s: float = 0.05) -> LiveRun: ...
     @property
     def yaml(self) -> str: ...
     @property

@@ -256,8 +256,10 @@ class LiveRun:
             self._run.stop()
             try:
                 self._end()
-            except Exception:
-                if kind is None:
+            except LaunchError as e:
+                # Stopped here: the launcher's interrupted outcome is what was asked for.
+                self._error = e
+                if kind is None and e.outcome != "interrupted":
                     raise
         return False
 

@@ -23,3 +23,5 @@ continuum_pytest(Python.FlyEqualsContinuumLaunch test_fly.py FILTER paper SERIAL
 continuum_pytest(Python.TeamThatCannotStart test_fly.py FILTER cannot_start SERIAL TIMEOUT 120)
 continuum_pytest(Python.KeyboardInterruptTearsDown test_fly.py FILTER interrupt SERIAL TIMEOUT 120)
 continuum_pytest(Python.SweepExample test_examples.py SERIAL TIMEOUT 300)
+continuum_pytest(Python.LaunchIteratesAndStops test_fly.py FILTER launch_iterates SERIAL
+                 TIMEOUT 120)

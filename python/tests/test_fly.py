@@ -102,3 +102,19 @@ def test_keyboard_interrupt_during_fly_tears_the_team_down(tmp_path):
     out, _ = p.communicate(timeout=60)
     assert p.returncode == 3 and "KeyboardInterrupt" in out
     assert processes_with(config) == []
+
+
+def test_launch_iterates_over_the_monitors_samples_and_stops(tmp_path):
+    config = tmp_path / "live.yaml"
+    config.write_text((SOURCE / "config/five_agent.yaml").read_text())
+    times = []
+    with continuum.Team.load(str(config)).launch() as run:
+        for sample in run:
+            assert list(sample.agents) == [1, 2, 3, 4, 5]
+            assert sample.positions.shape == sample.desired.shape == (5, 3)
+            times.append(sample.time)
+            if sample.time >= 2.0:
+                break
+        assert run.stop() is None  # stopped: no flight that ended
+    assert len(times) >= 100 and times == sorted(times) and len(set(times)) == len(times)
+    assert processes_with(config) == []
