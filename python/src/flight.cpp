@@ -156,6 +156,7 @@ class Run {
   /// Asks the launcher to stop, as a Ctrl-C asks continuum-launch.
   void stop() {
     if (!thread_ || ended_) return;
+    stopped_ = true;
     pyb::gil_scoped_release nogil;
     thread_->interrupt();
   }
@@ -166,7 +167,8 @@ class Run {
     while (!wait(0.05))
       if (PyErr_CheckSignals() != 0) {
         interrupt.emplace();  // a second Ctrl-C cuts the grace short, as in the CLI
-        stop();
+        pyb::gil_scoped_release nogil;
+        thread_->interrupt();
       }
     if (!thread_) raise_error("ContinuumError", "this run has already been finished");
     launch::LaunchEnd end;
@@ -178,6 +180,14 @@ class Run {
     thread_.reset();
     if (out_fd_ >= 0) ::close(out_fd_), out_fd_ = -1;
     if (interrupt) throw std::move(*interrupt);
+    // The launcher's signalfd also reads the signals sent to the whole
+    // process, so a Ctrl-C may reach it before Python's handler: the team
+    // stopped on a signal that was not ours is a KeyboardInterrupt all the same.
+    if (!stopped_ && end.result &&
+        end.result->outcome == launch::to_string(launch::Outcome::kInterrupted)) {
+      PyErr_SetNone(PyExc_KeyboardInterrupt);
+      throw pyb::error_already_set();
+    }
     if (!error.empty()) raise_error("LaunchError", pyb::make_tuple(error, launch::kExitFailure));
     pyb::object result = end.result ? to_python(launch::result_json(*end.result)) : pyb::none();
     return pyb::module_::import("continuum.results")
@@ -191,6 +201,7 @@ class Run {
   std::string output_path_;
   int out_fd_ = -1;
   bool ended_ = false;
+  bool stopped_ = false;  ///< stop() asked for the end
   std::unique_ptr<LaunchThread> thread_;
 };
 

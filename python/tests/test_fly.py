@@ -97,6 +97,7 @@ def test_keyboard_interrupt_during_fly_tears_the_team_down(tmp_path):
     while time.monotonic() < deadline and p.poll() is None and \
             len(processes_with(config)) < 7:
         time.sleep(0.2)
+    time.sleep(4.0)  # matched (about 2 s) and flying
     assert p.poll() is None, "fly() ended before the interrupt"
     p.send_signal(signal.SIGINT)
     out, _ = p.communicate(timeout=60)
