@@ -19,10 +19,12 @@ set_target_properties(continuum_core continuum_msgs continuum_dds continuum_pkil
   PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(CONTINUUM_PY_DIR ${CMAKE_BINARY_DIR}/python/continuum)
-pybind11_add_module(continuum_python MODULE src/module.cpp src/team.cpp src/flight.cpp)
+pybind11_add_module(continuum_python MODULE src/module.cpp src/team.cpp src/flight.cpp
+  src/mcap.cpp)
 set_target_properties(continuum_python PROPERTIES OUTPUT_NAME _continuum
   LIBRARY_OUTPUT_DIRECTORY ${CONTINUUM_PY_DIR})
-target_link_libraries(continuum_python PRIVATE continuum_planlib continuum_launchnode continuum_core)
+target_link_libraries(continuum_python PRIVATE continuum_planlib continuum_launchnode continuum_core
+  zstd::libzstd_shared)
 target_compile_options(continuum_python PRIVATE ${CONTINUUM_WARNINGS})
 # Where the module finds the programs a flight starts and the shipped configs
 # without setup; $CONTINUUM_BIN_DIR and $CONTINUUM_CONFIG_DIR override them.

@@ -12,10 +12,10 @@ starts the real simulator, agents and monitor over DDS. docs/python.md.
 """
 from .errors import (ConfigError, ContinuumError, GenerateError, LaunchError, NoSafePlanError,
                      UnfitError)
-from .results import CheckResult, Constraint, Flight, LiveRun, Log, Sample, read_log
+from .results import CheckResult, Constraint, Flight, LiveRun, Log, McapLog, Sample, read_log
 from ._continuum import Team, bin_dir, config_dir, source_dir
 
-__all__ = ["Team", "CheckResult", "Flight", "Constraint", "Log", "LiveRun", "Sample", "read_log", "design", "config",
+__all__ = ["Team", "CheckResult", "Flight", "Constraint", "Log", "McapLog", "LiveRun", "Sample", "read_log", "design", "config",
            "bin_dir", "config_dir", "ContinuumError", "ConfigError", "GenerateError",
            "UnfitError", "NoSafePlanError", "LaunchError"]
 

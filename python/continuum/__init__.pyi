@@ -71,7 +71,17 @@ class Log:
     phase: npt.NDArray[np.object_]
     mode_name: npt.NDArray[np.object_]
 
-def read_log(path: str | PathLike[str]) -> Log: ...
+class McapLog:
+    path: str
+    topics: dict[str, list[tuple[int, str]]]
+    times: npt.NDArray[np.float64]
+    margins: dict[str, npt.NDArray[np.float64]]
+    agents: npt.NDArray[np.int64]
+    positions: npt.NDArray[np.float64]
+    columns: dict[str, npt.NDArray[np.float64]]
+    events: list[tuple[float, str]]
+
+def read_log(path: str | PathLike[str]) -> Log | McapLog: ...
 
 class Flight:
     held: bool | None

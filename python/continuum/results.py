@@ -5,7 +5,7 @@ import re
 
 from .errors import LaunchError
 
-__all__ = ["CheckResult", "Flight", "Log", "LiveRun", "Sample", "read_log"]
+__all__ = ["CheckResult", "Flight", "Log", "McapLog", "LiveRun", "Sample", "read_log"]
 
 
 class CheckResult:
@@ -105,8 +105,61 @@ class Log:
         self.local_desired = xyz("local_desired")
 
 
+class McapLog:
+    """An MCAP recording (continuum-launch --record, Team.fly(record=...)) as arrays, from
+    its JSON channels: times (T,) from /monitor/margins, margins {containment_m,
+    collision_m, local_deviation_m, global_deviation_m, obstacle_m, sigma_min_q,
+    plan_time_s, judged: (T,)}, agents (N,), positions (T, N, 3) from /tf (the monitor's
+    ground truth), per-agent columns[name] (T, N) from /monitor/agent/<id>, events
+    [(time_s, message)] from /monitor/log, and topics (every JSON channel's
+    [(log_time_ns, JSON text)])."""
+
+    def __init__(self, path):
+        import json
+        import numpy as np
+        from . import _continuum
+        self.path = path
+        self.topics = _continuum._read_mcap(path)
+        margins = [json.loads(d) for _, d in self.topics.get("/monitor/margins", [])]
+        self.times = np.array([m["time_s"] for m in margins])
+        keys = sorted({k for m in margins for k in m if k != "time_s"})
+        self.margins = {k: np.array([np.nan if m.get(k) is None else float(m[k])
+                                     for m in margins]) for k in keys}
+        t_index = {t: i for i, t in enumerate(self.times)}
+        ids = sorted(int(t.rsplit("/", 1)[1]) for t in self.topics
+                     if t.startswith("/monitor/agent/"))
+        self.agents = np.array(ids)
+        a_index = {a: i for i, a in enumerate(ids)}
+        shape = (len(self.times), len(ids))
+        self.columns = {}
+        for a in ids:
+            for log_time, d in self.topics[f"/monitor/agent/{a}"]:
+                row = json.loads(d)
+                i = t_index.get(log_time / 1e9, None)
+                if i is None:
+                    i = int(np.argmin(np.abs(self.times - log_time / 1e9)))
+                for k, v in row.items():
+                    if isinstance(v, bool) or isinstance(v, (int, float)) or v is None:
+                        col = self.columns.setdefault(k, np.full(shape, np.nan))
+                        col[i, a_index[a]] = np.nan if v is None else float(v)
+        self.positions = np.full(shape + (3,), np.nan)
+        for log_time, d in self.topics.get("/tf", []):
+            i = int(np.argmin(np.abs(self.times - log_time / 1e9))) if len(self.times) else 0
+            for tf in json.loads(d)["transforms"]:
+                a = int(tf["child_frame_id"].split("_", 1)[1])
+                if a in a_index:
+                    p = tf["translation"]
+                    self.positions[i, a_index[a]] = (p["x"], p["y"], p["z"])
+        self.events = [(t / 1e9, json.loads(d)["message"])
+                       for t, d in self.topics.get("/monitor/log", [])]
+
+
 def read_log(path):
-    """Reads a monitor CSV log (continuum-launch --log, Team.fly) into a Log of numpy arrays."""
+    """Reads a monitor CSV log (continuum-launch --log, Team.fly) into a Log, or an MCAP
+    recording (a path ending in .mcap: --record) into an McapLog, of numpy arrays."""
+    import os
+    if os.fspath(path).endswith(".mcap"):
+        return McapLog(os.fspath(path))
     return Log(path)
 
 

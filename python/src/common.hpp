@@ -28,5 +28,6 @@ std::string config_dir();
 
 void bind_team(pyb::module_& m);
 void bind_flight(pyb::module_& m);
+void bind_mcap(pyb::module_& m);
 
 }  // namespace continuum::py

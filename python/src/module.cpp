@@ -68,4 +68,5 @@ PYBIND11_MODULE(_continuum, m) {
   m.attr("source_dir") = CONTINUUM_PY_SOURCE_DIR;
   cp::bind_team(m);
   cp::bind_flight(m);
+  cp::bind_mcap(m);
 }

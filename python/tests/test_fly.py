@@ -27,7 +27,8 @@ def test_fly_the_paper_team_equals_continuum_launch(tmp_path):
                              "--no-monitor-live", "--log", cli_log)
     assert status == 0
     cli = json.loads(out)
-    flight = continuum.Team.load("config/five_agent.yaml").fly()
+    # Recording changes nothing of the flight; its JSON channels are read back below.
+    flight = continuum.Team.load("config/five_agent.yaml").fly(record=tmp_path / "f.mcap")
     d = flight.to_dict()
     assert set(d) == set(cli)
     assert figures(d) == figures(cli)  # exactly: lockstep is repeatable
@@ -50,6 +51,13 @@ def test_fly_the_paper_team_equals_continuum_launch(tmp_path):
     assert np.array_equal(flight.positions, log.positions, equal_nan=True)
     assert np.array_equal(flight.desired, log.desired, equal_nan=True)
     assert list(flight.agents) == [1, 2, 3, 4, 5]
+    # The recording: the same samples, positions as the log's to its 6 decimals.
+    rec = continuum.read_log(tmp_path / "f.mcap")
+    assert np.array_equal(rec.times, log.times) and list(rec.agents) == [1, 2, 3, 4, 5]
+    assert np.nanmax(np.abs(rec.positions - log.positions)) <= 5e-7
+    assert np.nanmax(np.abs(rec.columns["global_margin_m"] -
+                            log.columns["global_margin_m"])) <= 5e-7
+    assert rec.events[-1][1].startswith("verdict: held")
 
 
 def fake_bin(tmp_path):
