@@ -10,15 +10,16 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=RelWithDebInfo
 # and client, debootstrap for base images without a registry) need the rest.
 BUILD_DEB_PACKAGES := cmake g++ make pkg-config libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools \
   libeigen3-dev libyaml-cpp-dev libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev \
-  libbenchmark-dev libssl-dev libtinyxml2-dev libzstd-dev
+  libbenchmark-dev libssl-dev libtinyxml2-dev libzstd-dev \
+  python3-dev pybind11-dev python3-pybind11 python3-numpy
 # clang and its runtime build the YAML loader's libFuzzer target (tests/faults).
-DEB_PACKAGES := $(BUILD_DEB_PACKAGES) python3 python3-matplotlib python3-numpy docker-compose iproute2 \
+DEB_PACKAGES := $(BUILD_DEB_PACKAGES) python3 python3-matplotlib python3-pytest docker-compose iproute2 \
   clang libclang-rt-14-dev
 # The container tests (make test, make test-docker): Docker's daemon and
 # client, and debootstrap for the base images when no registry answers.
 DOCKER_DEB_PACKAGES := docker.io debootstrap
 
-.PHONY: all deps deps-build build test test-docker demo bench format clean
+.PHONY: all deps deps-build build install-python test test-docker demo bench format clean
 
 all: build
 
@@ -58,6 +59,10 @@ $(BUILD)/CMakeCache.txt:
 build: deps $(BUILD)/CMakeCache.txt
 	cmake --build $(BUILD) -j$(JOBS)
 
+# The Python module into Debian's dist-packages (docs/python.md).
+install-python: build
+	cmake --install $(BUILD) --component python
+
 # The suite, then the container tests (ctest -L docker, docs/deploy.md): they
 # start their own Docker daemon when none runs, build the image from this
 # build's programs and fly the team in containers, serially, after the others
@@ -90,7 +95,7 @@ bench: build
 	$(BUILD)/bin/bench_security
 
 format:
-	find core agent simulator monitor dds tools tests bench -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
+	find core agent simulator monitor dds tools tests bench python -name '*.cpp' -o -name '*.hpp' | xargs clang-format -i
 
 clean:
 	rm -rf $(BUILD)
