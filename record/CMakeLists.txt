@@ -19,6 +19,8 @@ add_library(continuum_recordlib
   src/mcap_writer.cpp
   src/idl.cpp
   src/foxglove.cpp
+  src/tee.cpp
+  src/ws_protocol.cpp
   ${RECORD_IDL_CPP})
 target_include_directories(continuum_recordlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(continuum_recordlib PUBLIC continuum_core

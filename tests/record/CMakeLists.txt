@@ -2,6 +2,8 @@ continuum_test(test_record_mcap SOURCES test_mcap_records.cpp test_mcap_writer.c
   LIBS continuum_recordlib zstd::libzstd_shared LABELS unit)
 continuum_test(test_record_channels SOURCES test_channels.cpp
   LIBS continuum_recordlib LABELS unit)
+continuum_test(test_record_live SOURCES test_ws_protocol.cpp test_tee.cpp
+  LIBS continuum_recordlib LABELS unit)
 
 # The reference MCAP reader (npm: @mcap/core, Foxglove's decoders and schemas,
 # tests/record/package.json) reads back what McapWriter wrote; installed by
