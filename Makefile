@@ -10,7 +10,7 @@ CMAKE_FLAGS ?= -DCMAKE_BUILD_TYPE=RelWithDebInfo
 # and client, debootstrap for base images without a registry) need the rest.
 BUILD_DEB_PACKAGES := cmake g++ make pkg-config libfastrtps-dev libfastcdr-dev fastddsgen fastdds-tools \
   libeigen3-dev libyaml-cpp-dev libgtest-dev libgmock-dev libcli11-dev nlohmann-json3-dev \
-  libbenchmark-dev libssl-dev libtinyxml2-dev libzstd-dev
+  libbenchmark-dev libssl-dev libtinyxml2-dev libzstd-dev libboost-dev
 # clang and its runtime build the YAML loader's libFuzzer target (tests/faults).
 DEB_PACKAGES := $(BUILD_DEB_PACKAGES) python3 python3-matplotlib python3-numpy docker-compose iproute2 \
   clang libclang-rt-14-dev

@@ -19,7 +19,11 @@ target_compile_options(continuum_monitorlib PRIVATE ${CONTINUUM_WARNINGS})
 
 # continuum-monitor: the DDS node around the library.
 add_executable(continuum-monitor node/main.cpp node/monitor_node.cpp node/monitor_run.cpp
-  node/recording.cpp)
+  node/recording.cpp node/foxglove_server.cpp)
+# Boost.Asio/Beast (libboost-dev, header-only) for the live view's sockets.
+find_package(Boost 1.74 REQUIRED)
+find_package(Threads REQUIRED)
+target_link_libraries(continuum-monitor PRIVATE Boost::boost Threads::Threads)
 target_link_libraries(continuum-monitor PRIVATE continuum_monitorlib continuum_node
   continuum_recordlib)
 target_compile_options(continuum-monitor PRIVATE ${CONTINUUM_WARNINGS})

@@ -21,6 +21,8 @@
 #include "continuum/monitor/session.hpp"
 #include "continuum/node/preamble.hpp"
 #include "continuum/record/mcap_writer.hpp"
+#include "continuum/record/ws_protocol.hpp"
+#include "foxglove_server.hpp"
 #include "monitor_run.hpp"
 
 namespace {
@@ -33,7 +35,7 @@ void on_signal(int) { g_stop.store(true); }
 // The monitor's own options, beside the common ones.
 struct Cli {
   bool json = false, live = false, no_live = false, no_truth = false;
-  std::string ready_file, json_file, log, record, record_compression = "zstd";
+  std::string ready_file, json_file, log, record, record_compression = "zstd", foxglove;
   double timeout_s = 0.0, truth_wait_s = 1.0;
   std::optional<std::size_t> live_rows;
 };
@@ -49,6 +51,10 @@ void add_options(CLI::App& app, Cli& c) {
                  "events, for Foxglove (docs/foxglove.md)");
   app.add_option("--record-compression", c.record_compression, "chunk compression: zstd or none")
       ->check(CLI::IsMember({"zstd", "none"}));
+  app.add_option("--foxglove", c.foxglove,
+                 "serve the flight live to Foxglove or Lichtblick over the Foxglove WebSocket "
+                 "protocol on [HOST:]PORT (HOST default 127.0.0.1; 0.0.0.0: every interface): the "
+                 "channels of --record, log time the simulated time (docs/foxglove.md)");
   auto* live_opt = app.add_flag("--live", c.live,
                                 "live status table (default when stdout is a terminal and --json "
                                 "is not given; on stderr with --json)");
@@ -75,8 +81,16 @@ void add_options(CLI::App& app, Cli& c) {
       ->check(CLI::PositiveNumber);
 }
 
-// Exit 2 for a path we could never write, before the flight rather than after.
+// Exit 2 for a path we could never write or an address we could never
+// listen on, before the flight rather than after.
 std::string unwritable(const Cli& c) {
+  if (!c.foxglove.empty()) {
+    try {
+      continuum::record::parse_listen_address(c.foxglove);
+    } catch (const std::invalid_argument& e) {
+      return std::string("--foxglove ") + e.what();
+    }
+  }
   for (const std::string* p : {&c.json_file, &c.log, &c.record}) {
     const std::filesystem::path dir = std::filesystem::path(*p).parent_path();
     if (!p->empty() && !dir.empty() && !std::filesystem::is_directory(dir))
@@ -109,8 +123,8 @@ std::jthread exit_watchdog(double timeout_s) {
 }
 
 // The verdict, the summary (stdout, --json-file) and the exit status.
-int finish(cm::Session& session, const Cli& c, const cm::MonitorRunResult& run,
-           cm::Recording* rec) {
+int finish(cm::Session& session, const Cli& c, const cm::MonitorRunResult& run, cm::Recording* rec,
+           const continuum::record::WsProtocol* live) {
   cm::Verdict verdict;
   nlohmann::json summary;
   try {
@@ -124,8 +138,9 @@ int finish(cm::Session& session, const Cli& c, const cm::MonitorRunResult& run,
                     std::string("verdict: ") + cm::to_string(verdict.status) +
                         (verdict.reason.empty() ? "" : " (" + verdict.reason + ")"));
       rec->close();
-      summary["recording"] = rec->summary();
+      if (const auto r = rec->summary(); !r.is_null()) summary["recording"] = r;
     }
+    if (live) summary["foxglove"] = live->summary();
     if (!c.json_file.empty()) cm::write_json_file(c.json_file, summary);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "continuum-monitor: %s\n", e.what());
@@ -170,16 +185,39 @@ int main(int argc, char** argv) {
   opt.truth_wait_s = c.truth_wait_s;
   opt.log_path = c.log;
   std::unique_ptr<cm::Session> session;
-  std::unique_ptr<cm::Recording> rec;  // after the session: it holds the session's evaluator
+  // The live view's protocol outlives its server and the recording, which
+  // writes into it; the recording comes after the session: it holds the
+  // session's evaluator.
+  std::unique_ptr<continuum::record::WsProtocol> live;
+  std::unique_ptr<cm::FoxgloveServer> server;
+  std::unique_ptr<cm::Recording> rec;
   opt.on_evaluated = [&rec](const cm::Sample& s, const cm::Evaluation& e) {
     if (rec) rec->on_sample(s, e);
   };
   try {
     session = std::make_unique<cm::Session>(cfg, opt);
-    if (!c.record.empty()) {
+    if (!c.foxglove.empty()) {
+      continuum::record::WsOptions wopt;
+      wopt.metadata = {{"config", cfg.file},
+                       {"agents", std::to_string(cfg.agents.size())},
+                       {"dimension", std::to_string(cfg.team.dimension)},
+                       {"log_time", "simulated time (ns since the simulator's start)"}};
+      wopt.session_id = std::to_string(std::chrono::system_clock::now().time_since_epoch() /
+                                       std::chrono::milliseconds(1));
+      live = std::make_unique<continuum::record::WsProtocol>(wopt);
+    }
+    if (!c.record.empty() || live) {
       continuum::record::McapOptions mopt;
       mopt.compression = continuum::record::compression_from_string(c.record_compression);
-      rec = std::make_unique<cm::Recording>(c.record, cfg, session->evaluator(), mopt);
+      rec = std::make_unique<cm::Recording>(c.record, live.get(), cfg, session->evaluator(), mopt);
+    }
+    if (live) {
+      server = std::make_unique<cm::FoxgloveServer>(
+          *live, continuum::record::parse_listen_address(c.foxglove));
+      std::fprintf(stderr,
+                   "continuum-monitor: Foxglove live view on %s (Foxglove or Lichtblick: Open "
+                   "connection, Foxglove WebSocket, this URL)\n",
+                   server->url().c_str());
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "continuum-monitor: %s\n", e.what());
@@ -207,5 +245,5 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "continuum-monitor: DDS: %s\n", e.what());
     return 4;
   }
-  return finish(*session, c, result, rec.get());
+  return finish(*session, c, result, rec.get(), live.get());
 }

@@ -24,22 +24,35 @@ std::string utc_now() {
 
 }  // namespace
 
-Recording::Recording(const std::string& path, const TeamConfig& cfg, const Evaluator& ev,
-                     record::McapOptions opt)
-    : path_(path), control_rate_hz_(cfg.sim.control_rate_hz), writer_(path, std::move(opt)) {
-  writer_.add_metadata(
-      "continuum", {{"log_time",
-                     "simulated time of each sample (ns since the simulator's start); publish_time "
-                     "is the same"},
-                    {"wall_clock_start", utc_now()},
-                    {"config", cfg.file},
-                    {"config_fingerprint", std::to_string(cfg.fingerprint)},
-                    {"agents", std::to_string(cfg.agents.size())},
-                    {"dimension", std::to_string(cfg.team.dimension)},
-                    {"vehicle_interface", to_string(cfg.vehicle.interface)}});
+Recording::Recording(const std::string& path, record::Sink* live, const TeamConfig& cfg,
+                     const Evaluator& ev, record::McapOptions opt)
+    : path_(path),
+      control_rate_hz_(cfg.sim.control_rate_hz),
+      tee_([this](const std::string&, const std::string& what) {
+        failed_ = what;
+        std::fprintf(stderr, "continuum-monitor: recording %s ends here: %s\n", path_.c_str(),
+                     what.c_str());
+      }) {
+  if (!path.empty()) {
+    writer_.emplace(path, std::move(opt));
+    tee_.add(*writer_, "recording");
+  }
+  if (live) tee_.add(*live, "live");
+  if (writer_)
+    writer_->add_metadata(
+        "continuum",
+        {{"log_time",
+          "simulated time of each sample (ns since the simulator's start); publish_time "
+          "is the same"},
+         {"wall_clock_start", utc_now()},
+         {"config", cfg.file},
+         {"config_fingerprint", std::to_string(cfg.fingerprint)},
+         {"agents", std::to_string(cfg.agents.size())},
+         {"dimension", std::to_string(cfg.team.dimension)},
+         {"vehicle_interface", to_string(cfg.vehicle.interface)}});
   const bool setpoint = cfg.vehicle.interface == VehicleInterface::kSetpoint;
   auto add = [&](const std::string& topic, const std::string& type) {
-    channels_[topic] = writer_.add_channel(record::cdr_channel(topic, type));
+    channels_[topic] = tee_.add_channel(record::cdr_channel(topic, type));
     return channels_[topic];
   };
   for (const int id : ev.ids()) {
@@ -54,7 +67,7 @@ Recording::Recording(const std::string& path, const TeamConfig& cfg, const Evalu
   }
   truth_ = add(topics::ground_truth(), "GroundTruth");
   mission_ = add(topics::mission(), "MissionCommand");
-  view_ = std::make_unique<monitor::TeamView>(writer_, ev);
+  view_ = std::make_unique<monitor::TeamView>(tee_, ev);
 }
 
 std::uint16_t Recording::channel(const std::string& topic) const {
@@ -117,18 +130,14 @@ void Recording::drain() {
     std::lock_guard<std::mutex> lock(mutex_);
     std::swap(items, queue_);
   }
-  guarded([&] {
-    for (const Item& i : items) writer_.write(i.channel, i.log_ns, i.log_ns, i.data);
-  });
+  for (const Item& i : items) tee_.write(i.channel, i.log_ns, i.log_ns, i.data);
 }
 
-void Recording::on_sample(const Sample& s, const Evaluation& e) {
-  guarded([&] { view_->on_sample(s, e); });
-}
+void Recording::on_sample(const Sample& s, const Evaluation& e) { view_->on_sample(s, e); }
 
 void Recording::on_event(double time_s, record::foxglove::LogLevel level,
                          const std::string& message) {
-  guarded([&] { view_->on_event(time_s, level, message); });
+  view_->on_event(time_s, level, message);
 }
 
 double Recording::newest_s() {
@@ -137,15 +146,16 @@ double Recording::newest_s() {
 }
 
 nlohmann::json Recording::summary() {
+  if (!writer_) return nullptr;
   nlohmann::json states = nlohmann::json::object();
   {
     std::lock_guard<std::mutex> lock(mutex_);
     for (const auto& [id, _] : state_channel_) states[std::to_string(id)] = states_[id];
   }
   nlohmann::json j = {{"file", path_},
-                      {"messages", writer_.message_count()},
-                      {"chunks", writer_.chunk_count()},
-                      {"bytes", writer_.bytes_written()},
+                      {"messages", writer_->message_count()},
+                      {"chunks", writer_->chunk_count()},
+                      {"bytes", writer_->bytes_written()},
                       {"agent_states", states}};
   if (!failed_.empty()) j["error"] = failed_;
   return j;
@@ -154,7 +164,7 @@ nlohmann::json Recording::summary() {
 void Recording::close() {
   drain();
   guarded([&] {
-    if (!writer_.closed()) writer_.close();
+    if (writer_ && !writer_->closed()) writer_->close();
   });
 }
 

@@ -1,6 +1,8 @@
-// continuum-monitor --record FILE: the flight as one MCAP file (docs/foxglove.md).
-// Every team topic as it travelled, one channel per DDS topic (the CDR bytes,
-// schema: the project's IDL), and the monitor's view of the flight
+// continuum-monitor --record FILE and --foxglove PORT: the flight as one
+// MCAP file and as a live Foxglove view (docs/foxglove.md), the same channels
+// on both (a record::Tee of the McapWriter and the live server's
+// record::WsProtocol; either may be absent). Every team topic as it travelled, one channel per DDS
+// topic (the CDR bytes, schema: the project's IDL), and the monitor's view of the flight
 // (monitor::TeamView: frames, scene, margins, events). Log time is the
 // sample's simulated time: AgentState.stamp_s, GroundTruth.time_s,
 // SensorFrame.time_s, VehicleFrame.time_s, SetpointCommand's setpoint time,
@@ -11,7 +13,7 @@
 // mutex); the monitor's thread writes them with drain(), so the writer never
 // runs in a DDS thread and a slow disk never slows a reader.
 // A write that fails (a full disk) ends the recording, said once on stderr
-// and in the summary; the flight goes on being judged.
+// and in the summary; the flight goes on being judged and served live.
 //
 // Topics (docs/topics.md): besides what MonitorNode reads (states, ground
 // truth, mission), StreamTaps
@@ -29,6 +31,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
@@ -42,14 +45,17 @@
 #include "continuum/monitor/evaluator.hpp"
 #include "continuum/monitor/team_view.hpp"
 #include "continuum/record/mcap_writer.hpp"
+#include "continuum/record/tee.hpp"
 #include "continuumPubSubTypes.h"
 
 namespace continuum::monitor {
 
 class Recording {
  public:
-  /// Creates the file and registers every channel. Throws std::runtime_error.
-  Recording(const std::string& path, const TeamConfig& cfg, const Evaluator& ev,
+  /// Creates the file (`path` empty: none) and registers every channel on it
+  /// and on `live` (nullptr: none; it must outlive the recording). Throws
+  /// std::runtime_error.
+  Recording(const std::string& path, record::Sink* live, const TeamConfig& cfg, const Evaluator& ev,
             record::McapOptions opt);
   Recording(const Recording&) = delete;
   Recording& operator=(const Recording&) = delete;
@@ -76,18 +82,14 @@ class Recording {
   /// Newest log time recorded so far (s): the time of an event that has none.
   double newest_s();
   /// The summary's "recording" section: the file, its messages, chunks and
-  /// bytes, and the AgentState messages recorded per agent.
+  /// bytes, and the AgentState messages recorded per agent; no file: null.
   nlohmann::json summary();
-
-  std::uint64_t messages() const { return writer_.message_count(); }
-  std::uint32_t chunks() const { return writer_.chunk_count(); }
-  std::uint64_t bytes() const { return writer_.bytes_written(); }
-  const std::string& path() const { return path_; }
 
   double control_rate_hz() const { return control_rate_hz_; }
 
  private:
-  // Runs a write; a failure ends the recording (failed_).
+  // Runs the file's close; a failure ends the recording (failed_), as the
+  // tee does for a failed write.
   template <class F>
   void guarded(F&& write);
   std::string failed_;  ///< why the recording ended early; empty: it did not
@@ -99,7 +101,8 @@ class Recording {
   };
   std::string path_;
   double control_rate_hz_;
-  record::McapWriter writer_;
+  std::optional<record::McapWriter> writer_;
+  record::Tee tee_;  ///< the writer (first, if any) and the live view
   std::map<std::string, std::uint16_t> channels_;
   std::unique_ptr<monitor::TeamView> view_;
 

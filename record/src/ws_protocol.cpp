@@ -145,16 +145,18 @@ bool WsProtocol::push(Client& c, Queued q) {
       ++c.stats.dropped;
       return false;
     }
-    while (c.messages + 1 > opt_.queue_messages || c.message_bytes + size > opt_.queue_bytes) {
-      // The oldest message frame (frames before it are control frames, rare).
-      for (auto it = c.queue.begin(); it != c.queue.end(); ++it) {
-        if (!it->message) continue;
-        --c.messages;
-        c.message_bytes -= it->frame.bytes.size();
-        c.queue.erase(it);
-        ++c.stats.dropped;
-        break;
+    // The oldest message frames go (frames before them are control frames, rare).
+    for (auto it = c.queue.begin();
+         it != c.queue.end() &&
+         (c.messages + 1 > opt_.queue_messages || c.message_bytes + size > opt_.queue_bytes);) {
+      if (!it->message) {
+        ++it;
+        continue;
       }
+      --c.messages;
+      c.message_bytes -= it->frame.bytes.size();
+      it = c.queue.erase(it);
+      ++c.stats.dropped;
     }
     ++c.messages;
     c.message_bytes += size;
@@ -187,11 +189,11 @@ bool WsProtocol::bad(Client& c, const std::string& message) {
   return push_status(c, Level::kError, message);
 }
 
-void WsProtocol::pop_front(Client& c) {
+void WsProtocol::pop_front(Client& c, std::size_t size) {
   const Queued& q = c.queue.front();
   if (q.message) {
     --c.messages;
-    c.message_bytes -= q.frame.bytes.size();
+    c.message_bytes -= size;
     ++c.stats.sent;
   } else if (q.status) {
     --c.statuses;
@@ -404,8 +406,9 @@ std::vector<WsFrame> WsProtocol::take(ClientId client, std::size_t max) {
   if (it == clients_.end()) return out;
   Client& c = it->second;
   while (!c.queue.empty() && out.size() < max) {
-    out.push_back(std::move(c.queue.front().frame));
-    pop_front(c);
+    WsFrame f = std::move(c.queue.front().frame);
+    pop_front(c, f.bytes.size());
+    out.push_back(std::move(f));
   }
   return out;
 }

@@ -271,6 +271,13 @@ TEST(WsProtocol, TheQueueIsBoundedInBytesToo) {
   p.write(a, 9, 9, bytes(std::string(200, 'y')));  // larger than the queue: itself dropped
   EXPECT_EQ(p.stats(c).dropped, 4u);
   EXPECT_EQ(p.stats(c).queued, 2u);
+  // What is taken frees its room: a client that keeps up loses nothing.
+  for (int i = 0; i < 100; ++i) {
+    EXPECT_EQ(p.take(c, 100).size(), i == 0 ? 3u : 2u);  // the first: the drop warning too
+    p.write(a, i, i, bytes(forty));
+    p.write(a, i, i, bytes(forty));
+  }
+  EXPECT_EQ(p.stats(c).dropped, 4u);
 }
 
 TEST(WsProtocol, ServerInfoAndAdvertiseAreNeverDroppedAndStatusesAreBounded) {

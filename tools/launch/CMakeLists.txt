@@ -15,7 +15,7 @@ target_compile_definitions(continuum_launchlib PRIVATE
 # sender and the run of a team.
 add_library(continuum_launchnode preflight.cpp mission_sender.cpp team_run.cpp team_flight.cpp)
 target_link_libraries(continuum_launchnode PUBLIC continuum_launchlib continuum_dds
-                      PRIVATE continuum_pkilib)
+                      PRIVATE continuum_pkilib continuum_recordlib)
 target_compile_options(continuum_launchnode PRIVATE ${CONTINUUM_WARNINGS})
 
 add_executable(continuum-launch main.cpp)

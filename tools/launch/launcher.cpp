@@ -72,6 +72,10 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
   app.add_option("--record", o.record,
                  "record the flight as an MCAP file for Foxglove (passed to continuum-monitor; "
                  "docs/foxglove.md)");
+  app.add_option("--foxglove", o.foxglove,
+                 "serve the flight live to Foxglove or Lichtblick on [HOST:]PORT (HOST default "
+                 "127.0.0.1), Foxglove WebSocket protocol (passed to continuum-monitor; "
+                 "docs/foxglove.md)");
   app.add_flag("--no-monitor-live", o.no_monitor_live,
                "no live status table, even on a terminal (the monitor's output is prefixed)");
   app.add_option("--monitor-live-rows", o.monitor_live_rows,
@@ -421,6 +425,7 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
     mon.argv.insert(mon.argv.end(), {"--ready-file", files.monitor_ready});
   if (!files.log.empty()) mon.argv.insert(mon.argv.end(), {"--log", files.log});
   if (!opt.record.empty()) mon.argv.insert(mon.argv.end(), {"--record", opt.record});
+  if (!opt.foxglove.empty()) mon.argv.insert(mon.argv.end(), {"--foxglove", opt.foxglove});
   mon.argv.push_back(monitor_live ? "--live" : "--no-live");
   if (monitor_live && opt.monitor_live_rows)
     mon.argv.insert(mon.argv.end(), {"--live-rows", std::to_string(*opt.monitor_live_rows)});

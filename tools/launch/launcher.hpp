@@ -39,7 +39,8 @@ struct Options {
   std::string dds_profile;           ///< empty: default_dds_profile()
   std::string log;                   ///< monitor CSV; empty: none (a temp one with --plot)
   std::string plot_dir;
-  std::string record;  ///< --record: the monitor's MCAP recording; empty: none
+  std::string record;    ///< --record: the monitor's MCAP recording; empty: none
+  std::string foxglove;  ///< --foxglove [HOST:]PORT: the monitor's live view; empty: none
   bool no_monitor_live = false;
   /// --monitor-live-rows K: the live monitor's --live-rows (unset: its default).
   std::optional<int> monitor_live_rows;

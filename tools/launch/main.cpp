@@ -106,6 +106,7 @@ int main(int argc, char** argv) {
   const std::string bin_dir = opt->bin_dir.empty() ? cl::self_dir() : opt->bin_dir;
   if (!opt->mission_only)
     if (auto r = cl::check_programs(bin_dir)) return refuse(*r);
+  if (auto r = cl::check_foxglove(*opt)) return refuse(*r);
   std::string profile;
   if (auto r = cl::use_dds_profile(*opt, profile)) return refuse(*r);
   if (opt->mission_only) {

@@ -1,5 +1,7 @@
 #include "preflight.hpp"
 
+#include <netdb.h>
+#include <sys/socket.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -13,6 +15,7 @@
 #include "continuum/dds/grants.hpp"
 #include "continuum/dds/ports.hpp"
 #include "continuum/dds/security.hpp"
+#include "continuum/record/ws_protocol.hpp"
 #include "pki.hpp"
 
 namespace continuum::launch {
@@ -26,6 +29,37 @@ namespace {
 constexpr std::size_t kLargeTeam = 20;
 
 }  // namespace
+
+Check check_foxglove(const Options& opt) {
+  if (opt.foxglove.empty() || !opt.emit_compose.empty() || opt.mission_only) return std::nullopt;
+  record::ListenAddress at;
+  try {
+    at = record::parse_listen_address(opt.foxglove);
+  } catch (const std::invalid_argument& e) {
+    return Refusal{std::string("--foxglove ") + e.what()};
+  }
+  addrinfo hints{};
+  hints.ai_family = AF_UNSPEC;
+  hints.ai_socktype = SOCK_STREAM;
+  hints.ai_flags = AI_PASSIVE | AI_NUMERICSERV;
+  addrinfo* found = nullptr;
+  const std::string port = std::to_string(at.port);
+  if (const int rc = ::getaddrinfo(at.host.c_str(), port.c_str(), &hints, &found); rc != 0)
+    return Refusal{"--foxglove " + opt.foxglove + ": " + ::gai_strerror(rc)};
+  std::string err;
+  const int fd = ::socket(found->ai_family, found->ai_socktype, found->ai_protocol);
+  if (fd < 0) {
+    err = std::strerror(errno);
+  } else {
+    const int one = 1;
+    ::setsockopt(fd, SOL_SOCKET, SO_REUSEADDR, &one, sizeof one);  // as the monitor binds
+    if (::bind(fd, found->ai_addr, found->ai_addrlen) != 0) err = std::strerror(errno);
+    ::close(fd);
+  }
+  ::freeaddrinfo(found);
+  if (!err.empty()) return Refusal{"--foxglove " + opt.foxglove + ": cannot listen there: " + err};
+  return std::nullopt;
+}
 
 Check secure_options(Options& opt, const TeamConfig& cfg, std::optional<TempDir>& run_pki) {
   const bool secure = opt.secure || cfg.security.enabled;

@@ -29,6 +29,11 @@ Check secure_options(Options& opt, const TeamConfig& cfg, std::optional<TempDir>
 Check emit_compose(const Options& opt, const TeamConfig& cfg);
 /// continuum-sim, -agent and -monitor are executable in bin_dir.
 Check check_programs(const std::string& bin_dir);
+
+/// --foxglove: the address parses and nothing listens on it yet (the monitor
+/// binds it later; checked here so that a port in use stops the launch before
+/// any process starts).
+Check check_foxglove(const Options& opt);
 /// The DDS profile (--dds-profile or the default) is a readable file: its
 /// absolute path into `profile` and FASTRTPS_DEFAULT_PROFILES_FILE (our own
 /// participant reads it too).

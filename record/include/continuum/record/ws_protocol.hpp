@@ -142,7 +142,8 @@ class WsProtocol final : public Sink {
   bool push(Client& c, Queued q);
   bool push_status(Client& c, Level level, const std::string& message);
   bool bad(Client& c, const std::string& message);
-  void pop_front(Client& c);
+  /// The front frame, whose bytes (size, moved out already) are sent.
+  void pop_front(Client& c, std::size_t size);
   bool subscribe(Client& c, const nlohmann::json& request);
   bool unsubscribe(Client& c, const nlohmann::json& request);
   std::string server_info() const;
