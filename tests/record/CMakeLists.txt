@@ -31,8 +31,19 @@ if(CONTINUUM_NODE)
   add_test(NAME Viz.RecordedThreeDimensionalFlightReadsBack
     COMMAND sh ${flight} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} ${out}
             team8_3d.yaml)
+  # The live view (continuum-launch --foxglove): a Foxglove client watches a
+  # real-time flight while garbage arrives; a client that never reads leaves
+  # a lockstep flight's figures as recorded. Each on its own port.
+  set(live ${CMAKE_CURRENT_SOURCE_DIR}/live_flight.sh)
+  add_test(NAME Viz.LiveFiveAgentFlightIsServedFromItsStartDespiteGarbage
+    COMMAND sh ${live} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} ${out} 28765 realtime)
+  add_test(NAME Viz.LiveClientThatNeverReadsChangesNoLockstepFigure
+    COMMAND sh ${live} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} ${out} 28766 sleeper)
   set_tests_properties(Viz.RecordedFiveAgentFlightReadsBackAndSurvivesAKill
-    Viz.RecordedThreeDimensionalFlightReadsBack PROPERTIES LABELS viz RUN_SERIAL TRUE TIMEOUT 600)
+    Viz.RecordedThreeDimensionalFlightReadsBack
+    Viz.LiveFiveAgentFlightIsServedFromItsStartDespiteGarbage
+    Viz.LiveClientThatNeverReadsChangesNoLockstepFigure
+    PROPERTIES LABELS viz RUN_SERIAL TRUE TIMEOUT 600)
 else()
   message(STATUS "viz tests: not registered (no node: make deps)")
 endif()

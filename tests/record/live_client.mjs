@@ -7,9 +7,9 @@
 //     every channel of the team is advertised, that an AgentState of every
 //     agent decodes with Foxglove's omgidl decoder against the advertised
 //     schema, and that scene updates drawing every agent and the constraint
-//     margins arrive within 1 s of the flight's start: the first message of the
-//     flight this client received, in its log (simulated) time and in the wall
-//     time of receipt. With --garbage, once the flight is served, other
+//     margins arrive within 1 s of the flight's start: of the wall time this
+//     client received the MissionCommand (the flight's Sync), and drawing the
+//     flight from at most 1 s of simulated time after its take-off. With --garbage, once the flight is served, other
 //     connections send garbage (random binary, bad JSON, unknown ops,
 //     subscriptions to channels that do not exist, raw TCP bytes, a WebSocket
 //     without the subprotocol); each must get an error status or a refusal,
@@ -159,7 +159,18 @@ async function watch() {
   const channels = new Map(); // channel id -> channel
   const subs = new Map(); // subscription id -> channel
   const readers = new Map(); // schema name -> MessageReader
+  const reader = (c) => {
+    let r = readers.get(c.schemaName);
+    if (!r) {
+      r = new MessageReader(c.schemaName, parseIDL(c.schema));
+      readers.set(c.schemaName, r);
+    }
+    return r;
+  };
   let serverInfo = null;
+  // The flight's start: the MissionCommand (the paper's Sync), as this client
+  // received it, and its take-off time.
+  let mission = null;
   let first = null; // {log_s, wall_s} of the flight's first message received
   const firstScene = new Map(); // agent -> {log_s, wall_s}
   let firstMargins = null;
@@ -204,16 +215,11 @@ async function watch() {
         if (!("containment_m" in j && "collision_m" in j)) fail(`margins without constraints: ${JSON.stringify(j)}`);
         firstMargins = { log_s, wall_s };
       }
+    } else if (c.topic === "continuum/mission" && !mission) {
+      mission = { wall_s, takeoff_s: reader(c).readMessage(bytes).takeoff_time_s };
     } else if (/^continuum\/agent\/\d+\/state$/.test(c.topic)) {
       const id = Number(c.topic.split("/")[2]);
-      if (!decoded.has(id)) {
-        let r = readers.get(c.schemaName);
-        if (!r) {
-          r = new MessageReader(c.schemaName, parseIDL(c.schema));
-          readers.set(c.schemaName, r);
-        }
-        decoded.set(id, r.readMessage(bytes));
-      }
+      if (!decoded.has(id)) decoded.set(id, reader(c).readMessage(bytes));
     }
     // Garbage once the flight is being served, so that the messages after it
     // show the server went on.
@@ -241,24 +247,29 @@ async function watch() {
     if (!s) fail(`no AgentState of agent ${a} received`);
     else if (s.id !== a) fail(`agent ${a}'s state decodes with id ${s.id}`);
   }
-  // Within 1 s of the flight's start, in simulated and in wall time.
-  const late = (x) => !x || x.log_s - first.log_s > 1.0 || x.wall_s - first.wall_s > 1.0;
+  // Within 1 s of the flight's start: received within 1 s of wall time of the
+  // MissionCommand, drawing the flight from before its take-off + 1 s of
+  // simulated time. (The monitor holds the samples before the MissionCommand,
+  // which gives them their plan time, and releases them all at once.)
+  const late = (x) => !x || x.log_s > mission.takeoff_s + 1.0 || x.wall_s - mission.wall_s > 1.0;
   const lag = {};
   if (!first) fail("no message received");
+  else if (!mission) fail("no MissionCommand received");
   else {
     for (const a of opt.agents) {
       const s = firstScene.get(a);
-      if (late(s)) fail(`agent ${a}'s first scene: ${JSON.stringify(s)}, flight start ${JSON.stringify(first)}`);
-      if (s) lag[a] = { log_s: s.log_s - first.log_s, wall_s: s.wall_s - first.wall_s };
+      if (late(s)) fail(`agent ${a}'s first scene: ${JSON.stringify(s)}, mission ${JSON.stringify(mission)}`);
+      if (s) lag[a] = { log_s: s.log_s, wall_s: s.wall_s - mission.wall_s };
     }
-    if (late(firstMargins)) fail(`first margins: ${JSON.stringify(firstMargins)}, flight start ${JSON.stringify(first)}`);
+    if (late(firstMargins)) fail(`first margins: ${JSON.stringify(firstMargins)}, mission ${JSON.stringify(mission)}`);
   }
   if (opt.garbage && !garbageDone) fail("the garbage clients never ran (fewer than 200 messages)");
   if (opt.garbage && afterGarbage === 0) fail("no message received after the garbage");
   const result = {
-    messages, warnings, channels: channels.size, after_garbage: afterGarbage, first_scene_after_start: lag,
-    first_margins_after_start: firstMargins && first
-      ? { log_s: firstMargins.log_s - first.log_s, wall_s: firstMargins.wall_s - first.wall_s } : null,
+    messages, warnings, channels: channels.size, after_garbage: afterGarbage, first_scene: lag,
+    mission,
+    first_margins: firstMargins && mission
+      ? { log_s: firstMargins.log_s, wall_s: firstMargins.wall_s - mission.wall_s } : null,
     failures,
   };
   if (opt.out) fs.writeFileSync(opt.out, JSON.stringify(result, null, 2));
