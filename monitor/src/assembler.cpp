@@ -45,7 +45,11 @@ void SampleAssembler::emit(std::map<std::uint64_t, Pending>::iterator it) {
     AgentInput a;
     a.mode = f.mode;
     a.estimate_m = f.position_m;
-    if (p.truth) a.truth_m = p.truth->positions_m.at(id);
+    if (p.truth) {
+      a.truth_m = p.truth->positions_m.at(id);
+      if (const auto q = p.truth->attitudes.find(id); q != p.truth->attitudes.end())
+        a.attitude = q->second;
+    }
     a.position_m = source_ == PositionSource::kEstimate ? f.position_m : *a.truth_m;
     a.local_desired_m = f.desired_position_m;
     a.reported_global_m = f.global_desired_m;

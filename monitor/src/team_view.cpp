@@ -138,7 +138,9 @@ void TeamView::on_sample(const monitor::Sample& s, const monitor::Evaluation& e)
   const auto t = to_ns(e.time_s);
   std::vector<fx::FrameTransform> frames;
   for (const auto& [id, a] : s.agents)
-    frames.push_back({"world", frame_of(id), a.position_m, Quat::Identity()});
+    // The attitude is the simulator's: an agent's state carries none.
+    frames.push_back({"world", frame_of(id), a.position_m,
+                      a.attitude ? a.attitude->normalized() : Quat::Identity()});
   write_json(tf_, t, fx::frame_transforms(t, frames));
 
   json team = {{"time_s", e.time_s},

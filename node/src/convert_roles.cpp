@@ -160,6 +160,7 @@ monitor::TruthFrame truth_frame_from_msg(const msg::GroundTruth& m) {
   f.contacts = m.contacts();
   for (const auto& v : m.vehicles()) {
     f.positions_m[v.id()] = from_msg(v.position_m());
+    f.attitudes[v.id()] = from_msg(v.attitude());
     if (v.crashed()) f.crashed.insert(v.id());
     if (v.on_ground() || v.crashed() || v.motors_stopped()) f.down.insert(v.id());
   }

@@ -81,6 +81,7 @@ TEST(Convert, GroundTruthNamesItsCrashedVehicles) {
   EXPECT_EQ(f.tick, 3u);
   EXPECT_EQ(f.contacts, 1u);
   EXPECT_EQ(f.positions_m.at(2), b.position_m);
+  EXPECT_TRUE(f.attitudes.at(2).isApprox(b.attitude));
   EXPECT_EQ(f.crashed, std::set<int>{2});
 }
 

@@ -45,6 +45,27 @@ TEST(SampleAssembler, PairsTruthAndStatesOfTheSameTickInAnyArrivalOrder) {
   EXPECT_EQ(a.dropped(), 0u);
 }
 
+TEST(SampleAssembler, TheTruthsAttitudeGoesWithItsPosition) {
+  cm::SampleAssembler a({1, 2}, cm::PositionSource::kAuto);
+  auto f = truth(7, 0.0175, {1, 2});
+  const continuum::Quat q(Eigen::AngleAxisd(0.3, Vec3::UnitZ()));
+  f.attitudes[2] = q;  // vehicle 1's attitude not given
+  a.add_truth(f);
+  a.add_state(state(1, 7, 0.0175, {1, 0, 1}, {1, 0, 1.5}));
+  a.add_state(state(2, 7, 0.0175, {2, 0, 1}, {2, 0, 1.5}));
+  const auto s = a.take_ready();
+  ASSERT_EQ(s.size(), 1u);
+  EXPECT_FALSE(s[0].agents.at(1).attitude.has_value());
+  ASSERT_TRUE(s[0].agents.at(2).attitude.has_value());
+  EXPECT_TRUE(s[0].agents.at(2).attitude->isApprox(q));
+  // Estimates only (no truth): no attitude.
+  cm::SampleAssembler e({1}, cm::PositionSource::kEstimate);
+  e.add_state(state(1, 7, 0.0175, {1, 0, 1}, {1, 0, 1.5}));
+  const auto se = e.take_ready();
+  ASSERT_EQ(se.size(), 1u);
+  EXPECT_FALSE(se[0].agents.at(1).attitude.has_value());
+}
+
 TEST(SampleAssembler, AnEarlierTickThatCanNoLongerCompleteIsDropped) {
   cm::SampleAssembler a({1, 2}, cm::PositionSource::kTruth);
   a.add_truth(truth(0, 0.0, {1, 2}));

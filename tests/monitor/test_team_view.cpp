@@ -88,6 +88,23 @@ TEST(TeamView, RegistersFoxgloveAndMarginChannels) {
                                                 {"/monitor/log", "foxglove.Log"}}));
 }
 
+TEST(TeamView, FramesCarryTheAttitudeWhereItIsKnown) {
+  const auto cfg = mt::team_config();
+  const monitor::Evaluator ev(cfg);
+  FakeSink sink;
+  TeamView view(sink, ev);
+  auto s = sample(1.0, 0);
+  // Half a turn about z, not normalised: the frame's quaternion is.
+  s.agents[2].attitude = Quat(0.0, 0.0, 0.0, 2.0);
+  view.on_sample(s, ev.evaluate(s, 0.0));
+  const auto tf = sink.on("/tf");
+  ASSERT_EQ(tf.size(), 1U);
+  const json& t = tf[0].body["transforms"];
+  EXPECT_EQ(t[1]["child_frame_id"], "agent_2");
+  EXPECT_EQ(t[1]["rotation"], (json{{"x", 0.0}, {"y", 0.0}, {"z", 1.0}, {"w", 0.0}}));
+  EXPECT_EQ(t[0]["rotation"], (json{{"x", 0.0}, {"y", 0.0}, {"z", 0.0}, {"w", 1.0}}));
+}
+
 TEST(TeamView, EverySampleWritesFramesAndMarginsAndTheSceneAtItsPeriod) {
   const auto cfg = mt::team_config();
   const monitor::Evaluator ev(cfg);

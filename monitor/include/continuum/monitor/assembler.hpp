@@ -45,6 +45,7 @@ struct TruthFrame {
   std::uint64_t tick = 0;
   double time_s = 0.0;
   std::map<int, Vec3> positions_m;
+  std::map<int, Quat> attitudes;  ///< body to world, per vehicle
   std::uint32_t contacts = 0;
   std::set<int> crashed;
   /// Vehicles not flying: on the ground, crashed, or with their motors stopped.

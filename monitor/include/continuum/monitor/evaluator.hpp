@@ -24,6 +24,7 @@ struct AgentInput {
   FlightMode mode = FlightMode::kIdle;
   Vec3 position_m = Vec3::Zero();         ///< r_i used for the constraints (truth, or the estimate)
   std::optional<Vec3> truth_m;            ///< simulator's true position, when there is one
+  std::optional<Quat> attitude;           ///< simulator's true attitude (body to world), when known
   Vec3 estimate_m = Vec3::Zero();         ///< the agent's own estimate
   Vec3 local_desired_m = Vec3::Zero();    ///< r_i,d as the agent published it
   Vec3 reported_global_m = Vec3::Zero();  ///< r_i,HT as the agent published it
