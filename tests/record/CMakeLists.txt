@@ -31,6 +31,10 @@ if(CONTINUUM_NODE)
   add_test(NAME Viz.RecordedThreeDimensionalFlightReadsBack
     COMMAND sh ${flight} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} ${out}
             team8_3d.yaml)
+  # A generated 40-agent team, flown as tests/e2e/test_scale.cpp flies large teams.
+  add_test(NAME Viz.RecordedFortyAgentFlightReadsBack
+    COMMAND sh ${flight} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} ${out}
+            team40.yaml --generate 40)
   # The live view (continuum-launch --foxglove): a Foxglove client watches a
   # real-time flight while garbage arrives; a client that never reads leaves
   # a lockstep flight's figures as recorded. Each on its own port.
@@ -40,7 +44,7 @@ if(CONTINUUM_NODE)
   add_test(NAME Viz.LiveClientThatNeverReadsChangesNoLockstepFigure
     COMMAND sh ${live} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} ${out} 28766 sleeper)
   set_tests_properties(Viz.RecordedFiveAgentFlightReadsBackAndSurvivesAKill
-    Viz.RecordedThreeDimensionalFlightReadsBack
+    Viz.RecordedThreeDimensionalFlightReadsBack Viz.RecordedFortyAgentFlightReadsBack
     Viz.LiveFiveAgentFlightIsServedFromItsStartDespiteGarbage
     Viz.LiveClientThatNeverReadsChangesNoLockstepFigure
     PROPERTIES LABELS viz RUN_SERIAL TRUE TIMEOUT 600)
