@@ -11,7 +11,7 @@
 //         continuum/sim/ground_truth   kLossless (state DEADLINE), unless --no-truth
 //         continuum/mission            kLatched
 //   writes nothing
-// With a Recording (--record), every sample these readers take is also
+// With a Recording (--record, --foxglove), every sample these readers take is also
 // handed to it, and StreamTaps reads the lockstep streams (recording.hpp).
 #pragma once
 

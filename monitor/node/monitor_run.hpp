@@ -25,7 +25,8 @@ struct MonitorRunOptions {
   bool show_live = false;       ///< draw the live view
   bool live_on_stderr = false;  ///< with --json the summary owns stdout
   std::optional<std::size_t> live_rows;
-  Recording* recording = nullptr;  ///< --record: where every sample also goes; none: nullptr
+  Recording* recording =
+      nullptr;  ///< --record, --foxglove: where every sample also goes; none: nullptr
 };
 
 struct MonitorRunResult {

@@ -79,7 +79,7 @@ void Recording::tap(std::uint16_t channel, double time_s, std::span<const std::u
   const std::uint64_t t = to_ns(time_s);
   std::lock_guard<std::mutex> lock(mutex_);
   newest_ns_ = std::max(newest_ns_, t);
-  queue_.push_back({channel, t, {cdr.begin(), cdr.end()}});
+  if (wanted(channel)) queue_.push_back({channel, t, {cdr.begin(), cdr.end()}});
 }
 
 void Recording::tap_untimed(std::uint16_t channel, std::span<const std::uint8_t> cdr) {
@@ -91,18 +91,20 @@ void Recording::tap(const msg::AgentState& m) {
   const auto ch = state_channel_.find(m.id());
   if (ch == state_channel_.end()) return;  // not of this team: the session says so
   std::lock_guard<std::mutex> lock(mutex_);
-  const auto cdr = state_cdr_.encode(m);
   const std::uint64_t t = to_ns(m.stamp_s());
   newest_ns_ = std::max(newest_ns_, t);
-  queue_.push_back({ch->second, t, {cdr.begin(), cdr.end()}});
   ++states_[m.id()];
+  if (!wanted(ch->second)) return;
+  const auto cdr = state_cdr_.encode(m);
+  queue_.push_back({ch->second, t, {cdr.begin(), cdr.end()}});
 }
 
 void Recording::tap(const msg::GroundTruth& m) {
   std::lock_guard<std::mutex> lock(mutex_);
-  const auto cdr = truth_cdr_.encode(m);
   const std::uint64_t t = to_ns(m.time_s());
   newest_ns_ = std::max(newest_ns_, t);
+  if (!wanted(truth_)) return;
+  const auto cdr = truth_cdr_.encode(m);
   queue_.push_back({truth_, t, {cdr.begin(), cdr.end()}});
 }
 
@@ -185,7 +187,7 @@ std::shared_ptr<StreamTaps::Tap> tap_stream(dds::Participant& p, Recording& rec,
   auto* raw = t.get();
   t->reader = std::make_unique<dds::Reader<T, P>>(
       p, topic, dds::Qos::kStream, [raw, &rec, channel, time_of](const T& m) {
-        rec.tap(channel, time_of(m), raw->cdr.encode(m));
+        if (rec.wanted(channel)) rec.tap(channel, time_of(m), raw->cdr.encode(m));
       });
   return t;
 }

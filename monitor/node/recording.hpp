@@ -62,6 +62,10 @@ class Recording {
 
   /// The channel of a DDS topic (registered at construction); 0: not recorded.
   std::uint16_t channel(const std::string& topic) const;
+  /// Whether a sample of the channel goes anywhere now (always with a file;
+  /// live only, while a client subscribes to it): a tap skips encoding it
+  /// otherwise. Any thread.
+  bool wanted(std::uint16_t channel) const { return tee_.wants(channel); }
 
   // DDS threads. Each topic's reader encodes with its own encoder.
   void tap(std::uint16_t channel, double time_s, std::span<const std::uint8_t> cdr);

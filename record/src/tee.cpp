@@ -41,4 +41,11 @@ void Tee::write(std::uint16_t channel, std::uint64_t log_time_ns, std::uint64_t 
     guarded(t, [&] { t.sink->write(t.ids[channel - 1], log_time_ns, publish_time_ns, data); });
 }
 
+bool Tee::wants(std::uint16_t channel) const {
+  if (channel == 0 || channel > channels_) return false;
+  for (const Target& t : targets_)
+    if (t.sink->wants(t.ids[channel - 1])) return true;
+  return false;
+}
+
 }  // namespace continuum::record

@@ -42,6 +42,30 @@ TEST(Tee, RegistersEveryChannelOnEverySinkAndMapsTheirIds) {
   EXPECT_EQ(b.written, (std::vector<std::pair<std::uint16_t, std::uint64_t>>{{11, 5}, {10, 6}}));
 }
 
+TEST(Tee, WantsAChannelWhenAnySinkDoes) {
+  struct Picky final : Sink {
+    std::uint16_t add_channel(const Channel&) override { return ++n; }
+    void write(std::uint16_t, std::uint64_t, std::uint64_t,
+               std::span<const std::uint8_t>) override {}
+    bool wants(std::uint16_t c) const override { return c == 2; }
+    std::uint16_t n = 0;
+  };
+  Picky a, b;
+  Tee one;
+  one.add(a, "a");
+  one.add_channel({"/x", "json", {}});
+  one.add_channel({"/y", "json", {}});
+  EXPECT_FALSE(one.wants(1));
+  EXPECT_TRUE(one.wants(2));
+  EXPECT_FALSE(one.wants(3));
+  Memory m;
+  Tee both;
+  both.add(b, "picky");
+  both.add(m, "all");
+  both.add_channel({"/x", "json", {}});
+  EXPECT_TRUE(both.wants(1));  // Memory wants everything (Sink's default)
+}
+
 TEST(Tee, ASinkThatThrowsIsLeftOutAndTheOthersGoOn) {
   Memory a, b;
   a.fail_after = 1;

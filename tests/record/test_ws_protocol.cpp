@@ -133,8 +133,10 @@ TEST(WsProtocol, ASubscribedClientGetsMessageDataOfItsSubscriptionOnly) {
   texts(p, c);
   p.write(a, 1, 1, bytes("before"));  // not subscribed yet
   EXPECT_FALSE(p.subscribed(a));
+  EXPECT_FALSE(p.wants(a));
   p.on_text(c, R"({"op":"subscribe","subscriptions":[{"id":40,"channelId":1}]})");
   EXPECT_TRUE(p.subscribed(a));
+  EXPECT_TRUE(p.wants(a));
   EXPECT_FALSE(p.subscribed(b));
   p.write(a, 2'000'000'000ULL, 0, bytes("{\"v\":1}"));
   p.write(b, 3, 3, bytes("other"));

@@ -29,6 +29,10 @@ class Sink {
   /// One message: log_time_ns is the sample's simulated time in ns.
   virtual void write(std::uint16_t channel, std::uint64_t log_time_ns,
                      std::uint64_t publish_time_ns, std::span<const std::uint8_t> data) = 0;
+  /// Whether a message on the channel would go anywhere now (a live view:
+  /// whether a client subscribed to it), so that a writer may skip building
+  /// it. Callable from any thread once the channels are registered.
+  virtual bool wants(std::uint16_t /*channel*/) const { return true; }
 };
 
 }  // namespace continuum::record

@@ -27,6 +27,11 @@ class Tee final : public Sink {
   void write(std::uint16_t channel, std::uint64_t log_time_ns, std::uint64_t publish_time_ns,
              std::span<const std::uint8_t> data) override;
 
+  /// Whether any sink wants the channel (a sink left out still counts).
+  /// Callable from any thread once the channels are registered: it reads
+  /// only the id tables and asks each sink.
+  bool wants(std::uint16_t channel) const override;
+
   /// Why sink `i` was left out; empty: it was not.
   const std::string& error(std::size_t i) const { return targets_.at(i).error; }
 

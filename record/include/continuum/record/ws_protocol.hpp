@@ -105,6 +105,7 @@ class WsProtocol final : public Sink {
   /// Whether any client is subscribed to the channel: a writer may skip
   /// building a message no one reads.
   bool subscribed(std::uint16_t channel) const;
+  bool wants(std::uint16_t channel) const override { return subscribed(channel); }
 
   // -- the clients (the socket layer) ---------------------------------------
   /// A client whose handshake succeeded: serverInfo and advertise are queued.
