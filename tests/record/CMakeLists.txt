@@ -2,6 +2,8 @@ continuum_test(test_record_mcap SOURCES test_mcap_records.cpp test_mcap_writer.c
   LIBS continuum_recordlib zstd::libzstd_shared LABELS unit)
 continuum_test(test_record_channels SOURCES test_channels.cpp
   LIBS continuum_recordlib LABELS unit)
+continuum_test(test_record_live SOURCES test_ws_protocol.cpp test_tee.cpp
+  LIBS continuum_recordlib LABELS unit)
 
 # The reference MCAP reader (npm: @mcap/core, Foxglove's decoders and schemas,
 # tests/record/package.json) reads back what McapWriter wrote; installed by
@@ -29,8 +31,23 @@ if(CONTINUUM_NODE)
   add_test(NAME Viz.RecordedThreeDimensionalFlightReadsBack
     COMMAND sh ${flight} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} ${out}
             team8_3d.yaml)
+  # A generated 40-agent team, flown as tests/e2e/test_scale.cpp flies large teams.
+  add_test(NAME Viz.RecordedFortyAgentFlightReadsBack
+    COMMAND sh ${flight} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} ${out}
+            team40.yaml --generate 40)
+  # The live view (continuum-launch --foxglove): a Foxglove client watches a
+  # real-time flight while garbage arrives; a client that never reads leaves
+  # a lockstep flight's figures as recorded. Each on its own port.
+  set(live ${CMAKE_CURRENT_SOURCE_DIR}/live_flight.sh)
+  add_test(NAME Viz.LiveFiveAgentFlightIsServedFromItsStartDespiteGarbage
+    COMMAND sh ${live} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} ${out} 28765 realtime)
+  add_test(NAME Viz.LiveClientThatNeverReadsChangesNoLockstepFigure
+    COMMAND sh ${live} ${CMAKE_RUNTIME_OUTPUT_DIRECTORY} ${PROJECT_SOURCE_DIR} ${out} 28766 sleeper)
   set_tests_properties(Viz.RecordedFiveAgentFlightReadsBackAndSurvivesAKill
-    Viz.RecordedThreeDimensionalFlightReadsBack PROPERTIES LABELS viz RUN_SERIAL TRUE TIMEOUT 600)
+    Viz.RecordedThreeDimensionalFlightReadsBack Viz.RecordedFortyAgentFlightReadsBack
+    Viz.LiveFiveAgentFlightIsServedFromItsStartDespiteGarbage
+    Viz.LiveClientThatNeverReadsChangesNoLockstepFigure
+    PROPERTIES LABELS viz RUN_SERIAL TRUE TIMEOUT 600)
 else()
   message(STATUS "viz tests: not registered (no node: make deps)")
 endif()

@@ -84,6 +84,7 @@ LaunchEnd launch_team(Options opt, TeamConfig cfg, SignalWatch& signals,
   const std::string bin_dir = opt.bin_dir.empty() ? self_dir() : opt.bin_dir;
   if (!opt.mission_only)
     if (auto r = check_programs(bin_dir)) return refused(*r);
+  if (auto r = check_foxglove(opt)) return refused(*r);
   std::string profile;
   if (auto r = use_dds_profile(opt, profile)) return refused(*r);
   if (opt.mission_only) {
