@@ -15,7 +15,7 @@ find_package(pybind11 2.10 REQUIRED CONFIG)
 # The extension is a shared object: the static libraries it links are built
 # position-independent (their programs do not mind).
 set_target_properties(continuum_core continuum_msgs continuum_dds continuum_pkilib
-  continuum_launchlib continuum_launchnode continuum_planlib
+  continuum_launchlib continuum_launchnode continuum_planlib continuum_recordlib
   PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 set(CONTINUUM_PY_DIR ${CMAKE_BINARY_DIR}/python/continuum)
