@@ -833,6 +833,31 @@ bool attempt_fits(const Options& o) {
   }
 }
 
+// A wider spacing at which the team fits, none within 2.2 times the one asked
+// for: the first of steps of 2 % (to 0.01 m) with the comm radius scaled with
+// it, for a refusal's suggestion; with the radius kept, the smallest to 0.01 m.
+std::optional<Options> wider_fit(const Options& o, const LocalAttempt& at, bool scale_radius) {
+  double kappa = 1.0;
+  if (at.lt) kappa = std::max(1.0, at.lt->lambda_min / plan_factor(o) / (1.0 - 0.002));
+  Options w = o;
+  for (int it = 0; it < 40; ++it) {
+    w.spacing_m = ceil_to(o.spacing_m * kappa, 0.01);
+    if (scale_radius && std::isfinite(o.comm_radius_m))
+      w.comm_radius_m = ceil_to(o.comm_radius_m * kappa, 0.01);
+    if (attempt_fits(w)) {
+      // Back down to the smallest spacing that fits, to 0.01 m.
+      for (Options less = w; !scale_radius && less.spacing_m - 0.01 > o.spacing_m;) {
+        less.spacing_m = std::round((less.spacing_m - 0.01) * 100.0) / 100.0;
+        if (!attempt_fits(less)) break;
+        w = less;
+      }
+      return w;
+    }
+    kappa *= 1.02;
+  }
+  return std::nullopt;
+}
+
 // What would fit, for the refusal: the smallest comm radius (the layout
 // unchanged), the smallest spacing (radius scaled with it), the largest delta.
 std::string what_would_fit(const Options& o, const LocalAttempt& at) {
@@ -854,21 +879,12 @@ std::string what_would_fit(const Options& o, const LocalAttempt& at) {
       s += "; no comm radius fits at this spacing";
     }
   }
-  double kappa = 1.0;
-  if (at.lt) kappa = std::max(1.0, at.lt->lambda_min / plan_factor(o) / (1.0 - 0.002));
-  Options w = o;
-  for (int it = 0; it < 40; ++it) {
-    w.spacing_m = ceil_to(o.spacing_m * kappa, 0.01);
-    if (std::isfinite(o.comm_radius_m)) w.comm_radius_m = ceil_to(o.comm_radius_m * kappa, 0.01);
-    if (attempt_fits(w)) {
-      s += std::string(s.find("would fit") == std::string::npos ? "; it would fit with"
-                                                                : "; or with") +
-           " --spacing " + num(w.spacing_m, 2) + " m" +
-           (std::isfinite(o.comm_radius_m) ? " and --comm-radius " + num(w.comm_radius_m, 2) + " m"
-                                           : std::string());
-      break;
-    }
-    kappa *= 1.02;
+  if (const auto w = wider_fit(o, at, true)) {
+    s += std::string(s.find("would fit") == std::string::npos ? "; it would fit with"
+                                                              : "; or with") +
+         " --spacing " + num(w->spacing_m, 2) + " m" +
+         (std::isfinite(o.comm_radius_m) ? " and --comm-radius " + num(w->comm_radius_m, 2) + " m"
+                                         : std::string());
   }
   if (at.lt) {
     const double d = largest_delta_l(*at.lt, plan_factor(o) * (1.0 - 0.002));
@@ -955,6 +971,19 @@ Generated generate_local(const Options& o, const std::string& cmd) {
 
 Generated generate(const Options& o, const std::string& cmd) {
   validate(o);
+  if (o.follower_mode == FollowerMode::kLocal && o.widen_spacing && !attempt_fits(o)) {
+    std::optional<Options> w;
+    try {
+      w = wider_fit(o, local_attempt(o), false);
+    } catch (const GenerateError&) {
+    }
+    if (w) {
+      w->widen_spacing = false;
+      Generated g = generate_local(*w, command_line(*w));
+      g.requested_spacing_m = o.spacing_m;
+      return g;
+    }
+  }
   if (o.follower_mode == FollowerMode::kLocal) return generate_local(o, cmd);
   const int n = o.dimension;
   Generated g;

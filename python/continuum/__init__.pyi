@@ -134,7 +134,7 @@ class Team:
     def load(path: str | PathLike[str], overrides: Overrides = None) -> Team: ...
     @staticmethod
     def generate(*, agents: int, dimension: int = 2, layout: str = "hex", seed: int = 1,
-                 spacing: float = 2.0, epsilon: float = 0.28, delta: float = 0.40,
+                 spacing: float | None = None, epsilon: float = 0.28, delta: float = 0.40,
                  follower_mode: str = "global", comm_radius: float | None = None,
                  min_weight: float = 0.05, plan: str = "contract", altitude: float = 1.5,
                  min_height: float = 0.5, path: str = "") -> Team: ...

@@ -178,15 +178,17 @@ FollowerMode follower_mode_of(const std::string& s, const char* error) {
 }
 
 Team generate(int agents, int dimension, const std::string& layout, std::uint64_t seed,
-              double spacing, double epsilon, double delta, const std::string& follower_mode,
-              std::optional<double> comm_radius, double min_weight, const std::string& plan,
-              double altitude, double min_height, const std::string& path) {
+              std::optional<double> spacing, double epsilon, double delta,
+              const std::string& follower_mode, std::optional<double> comm_radius,
+              double min_weight, const std::string& plan, double altitude, double min_height,
+              const std::string& path) {
   tg::Options o;
   o.agents = agents;
   o.dimension = dimension;
   o.layout = layout_of(layout);
   o.seed = seed;
-  o.spacing_m = spacing;
+  if (spacing) o.spacing_m = *spacing;
+  o.widen_spacing = !spacing;  // as continuum-team without --spacing
   o.epsilon_m = epsilon;
   o.delta_m = delta;
   o.follower_mode = follower_mode_of(follower_mode, "GenerateError");
@@ -293,12 +295,14 @@ returns a changed copy.)")
           "value} or ['key.path=value', ...], as --set). Raises ConfigError naming "
           "file:line:column.")
       .def_static("generate", &generate, pyb::kw_only(), arg("agents"), arg("dimension") = 2,
-                  arg("layout") = "hex", arg("seed") = 1, arg("spacing") = 2.0,
+                  arg("layout") = "hex", arg("seed") = 1, arg("spacing") = pyb::none(),
                   arg("epsilon") = 0.28, arg("delta") = 0.40, arg("follower_mode") = "global",
                   arg("comm_radius") = pyb::none(), arg("min_weight") = 0.05,
                   arg("plan") = "contract", arg("altitude") = 1.5, arg("min_height") = 0.5,
                   arg("path") = "",
                   "Generates a team as `continuum-team generate` does (same options, metres). "
+                  "spacing=None is the default 2 m, which a local-mode team widens to the "
+                  "smallest spacing that fits, as continuum-team without --spacing does. "
                   "Written to `path`, or to a temporary file kept while the team lives. Raises "
                   "GenerateError (UnfitError when a local-mode team does not fit Theorem 1).")
       .def(

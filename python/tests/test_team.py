@@ -48,7 +48,8 @@ def test_check_equals_cli_on_the_paper_team():
 
 @pytest.mark.parametrize("kwargs", [dict(agents=9, dimension=2, layout="grid"),
                                     dict(agents=8, dimension=3, follower_mode="local",
-                                         spacing=3.0)])
+                                         spacing=3.0),
+                                    dict(agents=50, follower_mode="local")])  # widened
 def test_check_equals_cli_on_generated_teams(tmp_path, kwargs):
     team = continuum.Team.generate(**kwargs)
     check_equals_cli(team, team.file)

@@ -385,3 +385,30 @@ TEST(TeamGenerator, LayeredChoiceIsAcyclicAndMinimisesAmplification) {
 }
 
 }  // namespace
+
+// A spacing nobody chose is widened to the smallest that fits; one that was
+// chosen is refused as before. The widened team names the command that
+// writes it again.
+TEST(TeamGenerator, LocalDefaultSpacingIsWidenedToTheSmallestThatFits) {
+  tg::Options o = opts(50);
+  o.follower_mode = continuum::FollowerMode::kLocal;
+  EXPECT_THROW(gen(o), tg::UnfitError);  // the default 2 m, chosen
+  o.widen_spacing = true;
+  const tg::Generated g = gen(o);
+  expect_sound(g);
+  EXPECT_DOUBLE_EQ(g.requested_spacing_m, 2.0);
+  EXPECT_GT(g.options.spacing_m, 2.0);
+  EXPECT_LT(g.options.spacing_m, 2.0 * 1.2);
+  EXPECT_NE(g.yaml.find(tg::command_line(g.options)), std::string::npos);
+  // 0.01 m less does not fit: it is the smallest.
+  tg::Options less = g.options;
+  less.spacing_m -= 0.01;
+  EXPECT_THROW(gen(less), tg::UnfitError);
+  // The widened options write the same team again.
+  EXPECT_EQ(gen(g.options).yaml, g.yaml);
+  // A spacing that fits is kept.
+  o.spacing_m = 3.0;
+  const tg::Generated kept = gen(o);
+  EXPECT_EQ(kept.requested_spacing_m, 0.0);
+  EXPECT_EQ(kept.options.spacing_m, 3.0);
+}

@@ -131,9 +131,15 @@ int main(int argc, char** argv) {
   else
     return bad("--plan must be contract or rotate, found '" + plan + "'");
   if (json && out.empty()) return bad("--json reports on standard output: give the team -o FILE");
+  o.widen_spacing = gen->count("--spacing") == 0;
 
   try {
     const tg::Generated g = tg::generate(o, tg::command_line(o));
+    if (g.requested_spacing_m > 0.0)
+      std::cerr << "continuum-team: local mode: the propagated bound does not fit at the default "
+                   "spacing of "
+                << g.requested_spacing_m << " m; widened to " << g.options.spacing_m
+                << " m, the smallest that fits (--spacing chooses another)\n";
     if (out.empty()) {
       std::cout << g.yaml;
     } else {

@@ -37,6 +37,10 @@ struct Options {
   PlanKind plan = PlanKind::kContract;
   double altitude_m = 1.5;    ///< 2-D: team.altitude
   double min_height_m = 0.5;  ///< 3-D: team.min_height (ground clearance of every ball)
+  /// Local mode: a spacing at which the propagated bound does not fit is widened to
+  /// the smallest that fits (the comm radius kept), instead of refused. For a
+  /// spacing nobody chose (continuum-team without --spacing).
+  bool widen_spacing = false;
 };
 
 /// Why a team cannot be generated; `agent` names the follower concerned (0: none).
@@ -121,13 +125,18 @@ struct Generated {
   double min_height_m = 0.0;  ///< 3-D: lowest ball bottom over the plan (m); 2-D: altitude
   /// Local mode: team.delta as written, the largest propagated bound (m); 0 in global mode.
   double delta_g_m = 0.0;
+  /// The spacing asked for, when widen_spacing widened it (options.spacing_m is the
+  /// one used); 0 when the spacing is the one asked for.
+  double requested_spacing_m = 0.0;
   std::string yaml;  ///< the complete, commented configuration
 };
 
 /// Generates a team. Throws GenerateError with the reason (N too small for
 /// the dimension, a spacing at which the vehicles' balls or their deviation
 /// bounds overlap, a comm radius too small for some follower, ...). The result
-/// has passed parse_team_config and Theorem 1 for its plan.
+/// has passed parse_team_config and Theorem 1 for its plan. A team whose spacing
+/// widen_spacing widened names command_line(options) with the spacing used in its
+/// header, so that the command it names writes it again.
 Generated generate(const Options& options, const std::string& command_line);
 
 /// The command line that reproduces `options` (written into the YAML header).
