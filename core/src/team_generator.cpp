@@ -896,6 +896,21 @@ std::string what_would_fit(const Options& o, const LocalAttempt& at) {
   return s;
 }
 
+// The plan a generator keeps, contracted to `scale`, and what it reports of it.
+void take_plan(Generated& g, const Options& o, const Formation& f, const PlanTrajectory& plan,
+               const PlanTrajectory::MinSingular& ms, double scale, const std::string& text) {
+  g.sigma_min = ms.value;
+  g.sigma_min_time_s = ms.time_s;
+  g.plan_scale = scale;
+  g.yaml = text;
+  for (const auto& P : plan.segment_end_positions()) {
+    const Eigen::VectorXd sv =
+        singular_values(affine_from_leaders(f.leading_simplex_reference(), P).Q);
+    g.waypoint_sigma_min.push_back(sv(sv.size() - 1));
+  }
+  g.min_height_m = o.dimension == 2 ? o.altitude_m : lowest_ball(g.config).height_m;
+}
+
 Generated generate_local(const Options& o, const std::string& cmd) {
   const int n = o.dimension;
   Generated g;
@@ -948,17 +963,8 @@ Generated generate_local(const Options& o, const std::string& cmd) {
     const auto ms = plan.min_singular_value();
     if (ms.value < lambda) continue;
     g.lambda_min = lambda;
-    g.sigma_min = ms.value;
-    g.sigma_min_time_s = ms.time_s;
-    g.plan_scale = s;
-    g.yaml = text;
     g.delta_g_m = at.delta_g;
-    for (const auto& P : plan.segment_end_positions()) {
-      const Eigen::VectorXd sv =
-          singular_values(affine_from_leaders(f.leading_simplex_reference(), P).Q);
-      g.waypoint_sigma_min.push_back(sv(sv.size() - 1));
-    }
-    g.min_height_m = n == 2 ? o.altitude_m : lowest_ball(g.config).height_m;
+    take_plan(g, o, f, plan, ms, s, text);
     return g;
   }
   throw UnfitError(
@@ -1031,16 +1037,7 @@ Generated generate(const Options& o, const std::string& cmd) {
     const PlanTrajectory plan(g.config.plan, f);
     const auto ms = plan.min_singular_value();
     if (ms.value < t1.lambda_min) continue;
-    g.sigma_min = ms.value;
-    g.sigma_min_time_s = ms.time_s;
-    g.plan_scale = s;
-    g.yaml = text;
-    for (const auto& P : plan.segment_end_positions()) {
-      const Eigen::VectorXd sv =
-          singular_values(affine_from_leaders(f.leading_simplex_reference(), P).Q);
-      g.waypoint_sigma_min.push_back(sv(sv.size() - 1));
-    }
-    g.min_height_m = n == 2 ? o.altitude_m : lowest_ball(g.config).height_m;
+    take_plan(g, o, f, plan, ms, s, text);
     return g;
   }
   throw GenerateError("no contraction in [lambda_min, 1] keeps sigma_min(Q) >= lambda_min = " +
