@@ -154,7 +154,13 @@ async function watch() {
     console.error("live_client: watch needs --agents");
     process.exit(2);
   }
-  const ws = await open([FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+  // Once the server listens, connect again and hand the socket to the client
+  // before it opens: the server sends serverInfo and advertise at once, and
+  // `ws` may emit them in the same tick as "open", before a client made after
+  // the open could listen.
+  (await open([FoxgloveClient.SUPPORTED_SUBPROTOCOL])).close();
+  const ws = new WebSocket(url, [FoxgloveClient.SUPPORTED_SUBPROTOCOL]);
+  ws.binaryType = "arraybuffer";
   const client = new FoxgloveClient({ ws });
   const channels = new Map(); // channel id -> channel
   const subs = new Map(); // subscription id -> channel
