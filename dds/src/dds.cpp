@@ -11,6 +11,7 @@
 
 #include "continuum/dds/lease.hpp"
 #include "continuum/dds/ports.hpp"
+#include "continuum/dds/profile.hpp"
 #include "continuum/dds/security.hpp"
 
 namespace continuum::dds {
@@ -117,6 +118,7 @@ void trace(const std::string& what) {
 
 Participant::Participant(int domain_id, const std::string& name, const std::string& security_dir)
     : domain_id_(domain_id), secured_(!security_dir.empty()) {
+  log_to_stderr();
   if (domain_id < 0 || domain_id > 232)
     throw DdsError("DDS domain id " + std::to_string(domain_id) + " out of range 0..232");
   auto* factory = fdds::DomainParticipantFactory::get_instance();
@@ -141,12 +143,8 @@ Participant::Participant(int domain_id, const std::string& name, const std::stri
     trace_name() = name;
     // Fast DDS's warnings only on request: under security they come by the
     // thousand per second while keys are exchanged ("No key material yet").
-    if (std::string(std::getenv("CONTINUUM_DDS_TRACE")) == "fastdds") {
-      eprosima::fastdds::dds::Log::ClearConsumers();
-      eprosima::fastdds::dds::Log::RegisterConsumer(
-          std::make_unique<eprosima::fastdds::dds::StdoutErrConsumer>());
+    if (std::string(std::getenv("CONTINUUM_DDS_TRACE")) == "fastdds")
       eprosima::fastdds::dds::Log::SetVerbosity(eprosima::fastdds::dds::Log::Warning);
-    }
   }
   participant_ =
       factory->create_participant(domain_id, qos, listener_.get(), fdds::StatusMask::none());

@@ -248,5 +248,12 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "continuum-monitor: DDS: %s\n", e.what());
     return 4;
   }
-  return finish(*session, c, result, rec.get(), live.get());
+  const int status = finish(*session, c, result, rec.get(), live.get());
+  if (result.teardown_hung) {
+    // What the left thread holds must not be destroyed under it.
+    std::fflush(stdout);
+    std::fflush(stderr);
+    std::_Exit(status);
+  }
+  return status;
 }

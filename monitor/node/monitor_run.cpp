@@ -12,6 +12,7 @@
 
 #include "continuum/handshakes.hpp"
 #include "continuum/monitor/run_pacer.hpp"
+#include "continuum/node/bounded.hpp"
 #include "monitor_node.hpp"
 
 namespace continuum::monitor {
@@ -49,6 +50,21 @@ void say_unmatched(const MonitorNode& node) {
   if (missing.size() > 12) list += " and " + std::to_string(missing.size() - 12) + " more";
   if (!missing.empty())
     std::fprintf(stderr, "continuum-monitor: not matched yet: %s\n", list.c_str());
+}
+
+// The node's participant leaves on a thread of its own, for at most
+// kTeardownLimit_s: a Fast DDS deadlock there must not hold the monitor.
+// False when it is left behind.
+bool tear_down(std::unique_ptr<MonitorNode> node, const char* which) {
+  std::shared_ptr<MonitorNode> owned = std::move(node);
+  if (node::returns_within([owned = std::move(owned)]() mutable { owned.reset(); },
+                           kTeardownLimit_s))
+    return true;
+  std::fprintf(stderr,
+               "continuum-monitor: %s participant has not left after %.0f s (a Fast DDS deadlock "
+               "in its teardown, eProsima/Fast-DDS#6502); going on without it\n",
+               which, kTeardownLimit_s);
+  return false;
 }
 
 }  // namespace
@@ -102,7 +118,8 @@ MonitorRunResult run_monitor(Session& session, const TeamConfig& cfg, const Moni
                      renewal_line(stalled, "this monitor's", renewal).c_str());
         drain(std::chrono::milliseconds(0));  // what the old participant still holds
         result.samples_lost += node->samples_lost();
-        node.reset();  // its participant goes first: one per process
+        // Its participant goes first (one per process), unless its teardown hangs.
+        if (!tear_down(std::move(node), "its old")) result.teardown_hung = true;
         node = make_node();
         session.on_stream_restart();
         std::fprintf(stderr,
@@ -137,6 +154,7 @@ MonitorRunResult run_monitor(Session& session, const TeamConfig& cfg, const Moni
     }
   }
   result.samples_lost += node->samples_lost();
+  if (!tear_down(std::move(node), "its")) result.teardown_hung = true;
   if (opt.show_live) {
     const auto lines = session.live_view(colour, layout_of(live_fd, tty, opt.live_rows));
     // A terminal keeps a blank line below the last frame, as a pipe does.

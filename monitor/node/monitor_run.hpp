@@ -1,7 +1,8 @@
 // One monitor run on DDS: makes the MonitorNode, drains its readers into the
 // Session until the flight ends, the --timeout passes or a signal stops it,
 // renews the participant when a handshake stalls (secured), writes the ready
-// file and draws the live view. The wall-clock rules are the library's
+// file and draws the live view. Each participant's teardown is bounded
+// (kTeardownLimit_s, node/bounded.hpp). The wall-clock rules are the library's
 // RunPacer; this loop only moves samples and lines.
 #pragma once
 
@@ -33,6 +34,9 @@ struct MonitorRunResult {
   bool interrupted = false;
   bool timed_out = false;
   std::uint64_t samples_lost = 0;  ///< by the DDS writers, before this monitor had them
+  /// A participant's teardown did not return within kTeardownLimit_s: its
+  /// thread is still running, and the process must end with std::_Exit.
+  bool teardown_hung = false;
 };
 
 /// Throws dds::DdsError when DDS fails.

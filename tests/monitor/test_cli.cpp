@@ -8,6 +8,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <string>
 
 namespace {
@@ -19,8 +20,9 @@ struct Result {
   std::string output;
 };
 
-Result run(const std::string& args) {
-  const std::string cmd = kMonitor + " " + args + " 2>&1";
+// redirect: where stderr goes ("2>&1": with stdout).
+Result run(const std::string& args, const std::string& redirect = "2>&1") {
+  const std::string cmd = kMonitor + " " + args + " " + redirect;
   Result r;
   FILE* p = ::popen(cmd.c_str(), "r");
   if (!p) return r;
@@ -79,4 +81,27 @@ TEST_F(MonitorCli, BadInputIsExitTwoWithAMessage) {
   EXPECT_EQ(r.status, 2);
   r = run("--config " + config_ + " --timeout -1");
   EXPECT_EQ(r.status, 2);
+}
+
+// Fast DDS's own log goes to stderr, so that with --json stdout holds the
+// summary alone: a malformed profile's parser errors (Fast DDS says them on
+// stdout by default) are said on stderr beside the monitor's message.
+TEST_F(MonitorCli, FastDdsLogGoesToStderrNotStdout) {
+  const std::string profile = (dir_ / "bad.xml").string();
+  std::ofstream(profile)
+      << "<?xml version=\"1.0\" encoding=\"UTF-8\" ?>\n<dds><profiles "
+         "xmlns=\"http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles\"><transport_descriptors>"
+         "<transport_descriptor><transport_id>t</transport_id><type>UDPv4</type>"
+         "<no_such_element>1</no_such_element></transport_descriptor></transport_descriptors>"
+         "</profiles></dds>\n";
+  const std::string err = (dir_ / "stderr.txt").string();
+  const Result r =
+      run("--config " + config_ + " --dds-profile " + profile + " --json --no-live", "2>" + err);
+  EXPECT_EQ(r.status, 2);
+  EXPECT_EQ(r.output, "");
+  std::ifstream in(err);
+  const std::string said((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_NE(said.find("XMLPARSER"), std::string::npos) << said;
+  EXPECT_NE(said.find("no_such_element"), std::string::npos) << said;
+  EXPECT_NE(said.find(profile + " is not a valid Fast DDS XML profile"), std::string::npos) << said;
 }

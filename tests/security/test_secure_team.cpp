@@ -305,13 +305,11 @@ TEST(SecureTeam, AStalledHandshakeIsTheOnlyOneReported) {
 
 // A monitor waiting for its team while a handshake stalls renews its
 // participant, once the handshake has been pending security.renew_after, and
-// the renewed monitor is served: it judges the whole flight. DISABLED_ in make
-// test: in one make test run of 2026-12-20 (it passed in the others) the renewed monitor
-// printed nothing after its renewal line and had not exited 60 s after the
-// flight (its --timeout is 200 s); not explained (a Fast DDS hang while the
-// removed mute peer's handshake is torn down is a suspect, docs/security.md).
-// Run it with --gtest_also_run_disabled_tests.
-TEST(SecureTeam, DISABLED_AMonitorWaitingBesideAStalledHandshakeRenewsAndIsServed) {
+// the renewed monitor is served: it judges the whole flight. The old
+// participant's teardown is bounded (kTeardownLimit_s): Fast DDS 2.9.1 can
+// deadlock there (eProsima/Fast-DDS#6502), which once left a renewed monitor
+// silent after its renewal line.
+TEST(SecureTeam, AMonitorWaitingBesideAStalledHandshakeRenewsAndIsServed) {
   TeamPki team;
   ASSERT_EQ(cdds::use_profile_file(src("config/dds_localhost.xml")), "");
   auto lock = continuum::launch::DomainLock::acquire_any(static_cast<std::uint64_t>(::getpid()));
@@ -377,10 +375,10 @@ TEST(SecureTeam, AnAgentWaitingBesideAStalledHandshakeRenewsItsParticipant) {
 // authenticated each time and receives every agent's states; one that meets
 // the pair Fast DDS 2.9.1 never authenticates (docs/security.md) renews its
 // participant after security.renew_after (5 s) and is served within the
-// join's 12 s. DISABLED_ in make test: in one make test run a join's monitor
-// printed nothing at all and did not exit within 40 s (not explained). Run it
-// with --gtest_also_run_disabled_tests.
-TEST(SecureTeam, DISABLED_MonitorRejoiningARealTimeFlightIsServedEachTime) {
+// join's 12 s. Each join's summary is written before its participant's
+// bounded teardown: a teardown deadlocked in Fast DDS (eProsima/Fast-DDS#6502)
+// costs it kTeardownLimit_s, never its summary or its exit.
+TEST(SecureTeam, MonitorRejoiningARealTimeFlightIsServedEachTime) {
   TeamPki team;
   auto args = launch_args("config/five_agent.yaml");
   // This test is about authentication: a loaded machine must not land the
@@ -407,7 +405,11 @@ TEST(SecureTeam, DISABLED_MonitorRejoiningARealTimeFlightIsServedEachTime) {
     ASSERT_FALSE(r.out.empty()) << "rejoin " << k << ": " << r.err;
     if (r.err.find("renewing this monitor's participant") != std::string::npos)
       std::cout << "rejoin " << k << " renewed its participant: " << r.err;
-    const json j = json::parse(r.out);
+    // Stdout is the summary alone (Fast DDS's own log goes to stderr).
+    const json j = json::parse(r.out, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << "rejoin " << k << ": stdout is not one JSON object:\n"
+                                   << r.out << "\nstderr:\n"
+                                   << r.err;
     EXPECT_GT(j["samples_seen"].get<long>(), 0) << "rejoin " << k;
     for (const auto& [id, a] : j["agents"].items())
       EXPECT_FALSE(a["last_mode"].is_null()) << "rejoin " << k << ": no state of agent " << id;

@@ -12,4 +12,9 @@ namespace continuum::dds {
 /// failure, empty on success.
 std::string use_profile_file(const std::string& path);
 
+/// Fast DDS logs to stdout by default, where a node's --json summary goes:
+/// from the first call on, every kind of its log goes to stderr. Called by
+/// use_profile_file and by every Participant; idempotent.
+void log_to_stderr();
+
 }  // namespace continuum::dds

@@ -52,6 +52,12 @@ struct SessionOptions {
 /// kExitGrace_s. None without a timeout (timeout_s 0).
 inline constexpr double kExitGrace_s = 15.0;
 std::optional<double> exit_deadline_s(double timeout_s);
+/// Wall time (s) the monitor waits for its participant to leave, at a
+/// renewal and at its end (node::returns_within). A teardown that has not
+/// returned by then is left behind: the renewal goes on with a new
+/// participant; at the end the summary is written and the process exits with
+/// its verdict's status. Well below kExitGrace_s, so the summary comes first.
+inline constexpr double kTeardownLimit_s = 5.0;
 
 class Session {
  public:
