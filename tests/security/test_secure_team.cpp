@@ -375,7 +375,7 @@ TEST(SecureTeam, AnAgentWaitingBesideAStalledHandshakeRenewsItsParticipant) {
 // authenticated each time and receives every agent's states; one that meets
 // the pair Fast DDS 2.9.1 never authenticates (docs/security.md) renews its
 // participant after security.renew_after (5 s) and is served within the
-// join's 12 s. Each join's summary is written before its participant's
+// join's 20 s. Each join's summary is written before its participant's
 // bounded teardown: a teardown deadlocked in Fast DDS (eProsima/Fast-DDS#6502)
 // costs it kTeardownLimit_s, never its summary or its exit.
 TEST(SecureTeam, MonitorRejoiningARealTimeFlightIsServedEachTime) {
@@ -383,9 +383,9 @@ TEST(SecureTeam, MonitorRejoiningARealTimeFlightIsServedEachTime) {
   auto args = launch_args("config/five_agent.yaml");
   // This test is about authentication: a loaded machine must not land the
   // team early (a late state, a lost leader, a token late by half a second),
-  // and the plan lasts 48 s.
+  // and the plan (72 s) outlasts the three joins.
   const std::vector<std::string> sets{"faults.deadline_periods=60", "control.neighbor_timeout=2",
-                                      "faults.liveliness_lease=2", "plan.segment_duration=8"};
+                                      "faults.liveliness_lease=2", "plan.segment_duration=12"};
   args.insert(args.end(), {"--realtime", "--secure", "--pki", team.made.dir});
   for (const auto& s : sets) args.insert(args.end(), {"--set", s});
   LiveRun flight(args);
@@ -397,11 +397,12 @@ TEST(SecureTeam, MonitorRejoiningARealTimeFlightIsServedEachTime) {
                                  "--security", team.identity("monitor"),
                                  // The launched team's transports: UDP on loopback only.
                                  "--dds-profile", src("config/dds_localhost.xml"), "--no-live",
-                                 "--json", "--no-truth", "--timeout", "12"};
+                                 "--json", "--no-truth", "--timeout", "20"};
     for (const auto& s : sets) mon.insert(mon.end(), {"--set", s});
-    // 12 s per join: on a loaded machine a lost handshake message costs
-    // seconds (resent after 0.5 s, then 1, 2, 4 s; docs/security.md).
-    const auto r = run(mon, 40);
+    // 20 s per join: on a loaded machine a lost handshake message costs
+    // seconds (resent after 0.5 s, then 1, 2, 4 s; docs/security.md), and a
+    // renewal 5 s more. The summary comes by 20 s + kTeardownLimit_s.
+    const auto r = run(mon, 60);
     ASSERT_FALSE(r.out.empty()) << "rejoin " << k << ": " << r.err;
     if (r.err.find("renewing this monitor's participant") != std::string::npos)
       std::cout << "rejoin " << k << " renewed its participant: " << r.err;
