@@ -20,8 +20,8 @@ MonitorNode::MonitorNode(int domain, const std::vector<int>& ids, bool subscribe
     // The monitor does not know the mode; a stall is not a death, so it
     // confirms a loss as in lockstep.
     : limits_(health_limits(cfg.faults, TimeMode::kLockstep)),
-      participant_(domain, "continuum-monitor", security_dir),
-      recording_(recording) {
+      recording_(recording),
+      participant_(domain, "continuum-monitor", security_dir) {
   const double state_deadline = cdds::state_deadline_s(cfg);
   // One reader per agent topic: per-vehicle topics are the design (topics.hpp).
   for (int id : ids) {

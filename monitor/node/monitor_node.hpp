@@ -90,24 +90,25 @@ class MonitorNode {
   using TruthReader = continuum::dds::Reader<msg::GroundTruth, msg::GroundTruthPubSubType>;
   using MissionReader = continuum::dds::Reader<msg::MissionCommand, msg::MissionCommandPubSubType>;
 
+  // Everything a DDS callback touches is declared before the participant and
+  // its readers, so that it outlives them: readers go first, the participant
+  // next, and no callback outlives what it writes.
   std::mutex mutex_;
   std::condition_variable cv_;
   Inbox inbox_;
   HealthLimits limits_;
   std::map<std::size_t, TokenHealth> tokens_;  ///< tokens reported lost, by reader index
-  // Declared after the queue and before the readers: readers go first, the
-  // participant last, and no callback outlives the queue.
-  continuum::dds::Participant participant_;
-  std::vector<std::unique_ptr<continuum::dds::AliveWatch>> alive_;  ///< per reader index
-  std::vector<std::unique_ptr<StateReader>> states_;
-  std::vector<int> ids_;  ///< agent of each state reader
+  std::vector<int> ids_;                       ///< agent of each state reader
   std::map<std::size_t, std::chrono::steady_clock::time_point> last_state_;  ///< under mutex_
   std::map<std::size_t, double> last_stamp_;  ///< newest state stamp per reader, under mutex_
   std::set<std::size_t> reported_;
   std::map<int, std::uint64_t> deadline_misses_;  ///< agent -> misses, under mutex_
+  Recording* recording_ = nullptr;
+  continuum::dds::Participant participant_;
+  std::vector<std::unique_ptr<continuum::dds::AliveWatch>> alive_;  ///< per reader index
+  std::vector<std::unique_ptr<StateReader>> states_;
   std::unique_ptr<TruthReader> truth_;
   std::unique_ptr<MissionReader> mission_;
-  Recording* recording_ = nullptr;
   std::unique_ptr<StreamTaps> taps_;
 };
 

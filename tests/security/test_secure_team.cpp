@@ -411,14 +411,17 @@ TEST(SecureTeam, MonitorRejoiningARealTimeFlightIsServedEachTime) {
     ASSERT_FALSE(j.is_discarded()) << "rejoin " << k << ": stdout is not one JSON object:\n"
                                    << r.out << "\nstderr:\n"
                                    << r.err;
-    EXPECT_GT(j["samples_seen"].get<long>(), 0) << "rejoin " << k;
+    EXPECT_GT(j["samples_seen"].get<long>(), 0) << "rejoin " << k << ": " << r.err;
     for (const auto& [id, a] : j["agents"].items())
-      EXPECT_FALSE(a["last_mode"].is_null()) << "rejoin " << k << ": no state of agent " << id;
+      EXPECT_FALSE(a["last_mode"].is_null())
+          << "rejoin " << k << ": no state of agent " << id << ": " << r.err;
   }
   ::kill(flight.pid(), SIGINT);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ::kill(flight.pid(), SIGINT);
   flight.finish(60);
+  // A join that heard nobody: was the team still flying then?
+  if (HasFailure()) std::cout << "the flight's launcher said:\n" << flight.err();
 }
 
 // Bad input: exit 2 with the file and the reason, before any process starts.
