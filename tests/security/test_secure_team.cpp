@@ -305,13 +305,11 @@ TEST(SecureTeam, AStalledHandshakeIsTheOnlyOneReported) {
 
 // A monitor waiting for its team while a handshake stalls renews its
 // participant, once the handshake has been pending security.renew_after, and
-// the renewed monitor is served: it judges the whole flight. DISABLED_ in make
-// test: in one make test run of 2026-12-20 (it passed in the others) the renewed monitor
-// printed nothing after its renewal line and had not exited 60 s after the
-// flight (its --timeout is 200 s); not explained (a Fast DDS hang while the
-// removed mute peer's handshake is torn down is a suspect, docs/security.md).
-// Run it with --gtest_also_run_disabled_tests.
-TEST(SecureTeam, DISABLED_AMonitorWaitingBesideAStalledHandshakeRenewsAndIsServed) {
+// the renewed monitor is served: it judges the whole flight. The old
+// participant's teardown is bounded (kTeardownLimit_s): Fast DDS 2.9.1 can
+// deadlock there (eProsima/Fast-DDS#6502), which once left a renewed monitor
+// silent after its renewal line.
+TEST(SecureTeam, AMonitorWaitingBesideAStalledHandshakeRenewsAndIsServed) {
   TeamPki team;
   ASSERT_EQ(cdds::use_profile_file(src("config/dds_localhost.xml")), "");
   auto lock = continuum::launch::DomainLock::acquire_any(static_cast<std::uint64_t>(::getpid()));
@@ -377,17 +375,17 @@ TEST(SecureTeam, AnAgentWaitingBesideAStalledHandshakeRenewsItsParticipant) {
 // authenticated each time and receives every agent's states; one that meets
 // the pair Fast DDS 2.9.1 never authenticates (docs/security.md) renews its
 // participant after security.renew_after (5 s) and is served within the
-// join's 12 s. DISABLED_ in make test: in one make test run a join's monitor
-// printed nothing at all and did not exit within 40 s (not explained). Run it
-// with --gtest_also_run_disabled_tests.
-TEST(SecureTeam, DISABLED_MonitorRejoiningARealTimeFlightIsServedEachTime) {
+// join's 20 s. Each join's summary is written before its participant's
+// bounded teardown: a teardown deadlocked in Fast DDS (eProsima/Fast-DDS#6502)
+// costs it kTeardownLimit_s, never its summary or its exit.
+TEST(SecureTeam, MonitorRejoiningARealTimeFlightIsServedEachTime) {
   TeamPki team;
   auto args = launch_args("config/five_agent.yaml");
   // This test is about authentication: a loaded machine must not land the
   // team early (a late state, a lost leader, a token late by half a second),
-  // and the plan lasts 48 s.
+  // and the plan (72 s) outlasts the three joins.
   const std::vector<std::string> sets{"faults.deadline_periods=60", "control.neighbor_timeout=2",
-                                      "faults.liveliness_lease=2", "plan.segment_duration=8"};
+                                      "faults.liveliness_lease=2", "plan.segment_duration=12"};
   args.insert(args.end(), {"--realtime", "--secure", "--pki", team.made.dir});
   for (const auto& s : sets) args.insert(args.end(), {"--set", s});
   LiveRun flight(args);
@@ -399,23 +397,31 @@ TEST(SecureTeam, DISABLED_MonitorRejoiningARealTimeFlightIsServedEachTime) {
                                  "--security", team.identity("monitor"),
                                  // The launched team's transports: UDP on loopback only.
                                  "--dds-profile", src("config/dds_localhost.xml"), "--no-live",
-                                 "--json", "--no-truth", "--timeout", "12"};
+                                 "--json", "--no-truth", "--timeout", "20"};
     for (const auto& s : sets) mon.insert(mon.end(), {"--set", s});
-    // 12 s per join: on a loaded machine a lost handshake message costs
-    // seconds (resent after 0.5 s, then 1, 2, 4 s; docs/security.md).
-    const auto r = run(mon, 40);
+    // 20 s per join: on a loaded machine a lost handshake message costs
+    // seconds (resent after 0.5 s, then 1, 2, 4 s; docs/security.md), and a
+    // renewal 5 s more. The summary comes by 20 s + kTeardownLimit_s.
+    const auto r = run(mon, 60);
     ASSERT_FALSE(r.out.empty()) << "rejoin " << k << ": " << r.err;
     if (r.err.find("renewing this monitor's participant") != std::string::npos)
       std::cout << "rejoin " << k << " renewed its participant: " << r.err;
-    const json j = json::parse(r.out);
-    EXPECT_GT(j["samples_seen"].get<long>(), 0) << "rejoin " << k;
+    // Stdout is the summary alone (Fast DDS's own log goes to stderr).
+    const json j = json::parse(r.out, nullptr, false);
+    ASSERT_FALSE(j.is_discarded()) << "rejoin " << k << ": stdout is not one JSON object:\n"
+                                   << r.out << "\nstderr:\n"
+                                   << r.err;
+    EXPECT_GT(j["samples_seen"].get<long>(), 0) << "rejoin " << k << ": " << r.err;
     for (const auto& [id, a] : j["agents"].items())
-      EXPECT_FALSE(a["last_mode"].is_null()) << "rejoin " << k << ": no state of agent " << id;
+      EXPECT_FALSE(a["last_mode"].is_null())
+          << "rejoin " << k << ": no state of agent " << id << ": " << r.err;
   }
   ::kill(flight.pid(), SIGINT);
   std::this_thread::sleep_for(std::chrono::milliseconds(300));
   ::kill(flight.pid(), SIGINT);
   flight.finish(60);
+  // A join that heard nobody: was the team still flying then?
+  if (HasFailure()) std::cout << "the flight's launcher said:\n" << flight.err();
 }
 
 // Bad input: exit 2 with the file and the reason, before any process starts.
