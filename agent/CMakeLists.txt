@@ -5,6 +5,7 @@ add_library(continuum_agentlib
   src/guidance.cpp
   src/link_channel.cpp
   src/mode_machine.cpp
+  src/offboard.cpp
   src/state_sync.cpp
   src/supervisor.cpp)
 target_include_directories(continuum_agentlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -7,6 +7,7 @@ add_library(continuum_simlib
   src/lockstep_round.cpp
   src/lost_vehicle.cpp
   src/mocap.cpp
+  src/px4_vehicle.cpp
   src/motor.cpp
   src/random.cpp
   src/rigid_body.cpp

@@ -7,7 +7,8 @@ add_library(continuum_vehiclelib
   src/autopilot.cpp
   src/estimator.cpp
   src/mixer.cpp
-  src/position_controller.cpp)
+  src/position_controller.cpp
+  src/px4_surface.cpp)
 target_include_directories(continuum_vehiclelib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(continuum_vehiclelib PUBLIC continuum_core)
 target_compile_options(continuum_vehiclelib PRIVATE ${CONTINUUM_WARNINGS})

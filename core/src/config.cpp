@@ -2,8 +2,10 @@
 
 #include <Eigen/Dense>
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdio>
+#include <map>
 #include <numbers>
 #include <set>
 #include <sstream>
@@ -513,9 +515,100 @@ void emit_canonical(YAML::Emitter& e, const YAML::Node& n) {
   }
 }
 
-VehicleInterfaceParams parse_vehicle_interface(const yaml::Node& n) {
+bool known_agent(const std::vector<AgentSpec>& agents, int id) {
+  return std::any_of(agents.begin(), agents.end(), [id](const AgentSpec& a) { return a.id == id; });
+}
+
+// A PX4 topic namespace is one ROS 2 name segment: it is spliced into
+// rt/<ns>/fmu/... as it is.
+bool valid_px4_namespace(const std::string& ns) {
+  if (ns.empty() || !(std::isalpha(static_cast<unsigned char>(ns[0])) || ns[0] == '_'))
+    return false;
+  return std::all_of(ns.begin(), ns.end(), [](char c) {
+    return std::isalnum(static_cast<unsigned char>(c)) || c == '_';
+  });
+}
+
+Px4Params parse_px4(const yaml::Node& n, const std::vector<AgentSpec>& agents) {
   n.expect_map();
-  n.allow_keys({"interface", "setpoint_timeout", "setpoint_loss_hold", "command_timeout"});
+  n.allow_keys({"messages", "stream_before_offboard", "ack_timeout", "command_attempts",
+                "odometry_timeout", "agents", "deny_arming", "leave_offboard"});
+  Px4Params p;
+  if (auto c = n.optional("messages")) {
+    const std::string v = c->as<std::string>();
+    if (v == "v1.14")
+      p.messages = Px4Messages::kV1_14;
+    else if (v == "v1.15")
+      p.messages = Px4Messages::kV1_15;
+    else if (v == "v1.16")
+      p.messages = Px4Messages::kV1_16;
+    else
+      c->fail("expected v1.14, v1.15 or v1.16, found " + v);
+  }
+  auto time_s = [](const yaml::Node& c) {
+    const double v = c.as<double>();
+    if (!std::isfinite(v) || v <= 0.0 || v > 60.0)
+      c.fail("must be a time in (0, 60] s, found " + c.raw().Scalar());
+    return v;
+  };
+  if (auto c = n.optional("stream_before_offboard")) p.stream_before_offboard_s = time_s(*c);
+  if (auto c = n.optional("ack_timeout")) p.ack_timeout_s = time_s(*c);
+  if (auto c = n.optional("odometry_timeout")) p.odometry_timeout_s = time_s(*c);
+  if (auto c = n.optional("command_attempts")) {
+    p.command_attempts = c->as<int>();
+    if (p.command_attempts < 1 || p.command_attempts > 100)
+      c->fail("must be an integer in [1, 100], found " + c->raw().Scalar());
+  }
+  auto agent_id = [&](const yaml::Node& c) {
+    const int id = c.as<int>();
+    if (!known_agent(agents, id)) c.fail("no agent with id " + std::to_string(id));
+    return id;
+  };
+  if (auto c = n.optional("agents"); c && !c->raw().IsNull()) {
+    c->expect_map();
+    for (const std::string& key : c->keys()) {
+      const yaml::Node e = (*c)[key];
+      int id = 0;
+      try {
+        id = std::stoi(key);
+      } catch (const std::exception&) {
+        e.fail("expected an agent id, found '" + key + "'");
+      }
+      if (!known_agent(agents, id)) e.fail("no agent with id " + key);
+      e.expect_map();
+      e.allow_keys({"instance", "namespace"});
+      Px4Vehicle v;
+      v.instance = e.required<int>("instance");
+      if (v.instance < 0 || v.instance > 253)
+        e["instance"].fail("a PX4 instance is in [0, 253] (MAV_SYS_ID = instance + 1)");
+      v.ns = v.instance == 0 ? "" : "px4_" + std::to_string(v.instance);
+      if (auto ns = e.optional("namespace")) {
+        v.ns = ns->as<std::string>();
+        if (!v.ns.empty() && !valid_px4_namespace(v.ns))
+          ns->fail("a namespace is letters, digits and _, not starting with a digit");
+      }
+      p.agents[id] = v;
+    }
+  }
+  if (auto c = n.optional("deny_arming"); c && !c->raw().IsNull()) {
+    c->expect_sequence();
+    for (const yaml::Node& e : c->items()) p.deny_arming.push_back(agent_id(e));
+  }
+  if (auto c = n.optional("leave_offboard"); c && !c->raw().IsNull()) {
+    c->expect_map();
+    c->allow_keys({"agent", "at"});
+    p.leave_offboard_agent = agent_id((*c)["agent"]);
+    p.leave_offboard_at_s = (*c)["at"].as<double>();
+    if (!std::isfinite(p.leave_offboard_at_s) || p.leave_offboard_at_s < 0.0)
+      (*c)["at"].fail("must be a simulated time >= 0 s");
+  }
+  return p;
+}
+
+VehicleInterfaceParams parse_vehicle_interface(const yaml::Node& n,
+                                               const std::vector<AgentSpec>& agents) {
+  n.expect_map();
+  n.allow_keys({"interface", "setpoint_timeout", "setpoint_loss_hold", "command_timeout", "px4"});
   VehicleInterfaceParams p;
   if (auto c = n.optional("interface")) {
     const std::string v = c->as<std::string>();
@@ -523,8 +616,10 @@ VehicleInterfaceParams parse_vehicle_interface(const yaml::Node& n) {
       p.interface = VehicleInterface::kMotors;
     else if (v == "setpoint")
       p.interface = VehicleInterface::kSetpoint;
+    else if (v == "px4")
+      p.interface = VehicleInterface::kPx4;
     else
-      c->fail("expected motors or setpoint, found " + v);
+      c->fail("expected motors, setpoint or px4, found " + v);
   }
   auto positive_s = [](const yaml::Node& c) {
     const double v = c.as<double>();
@@ -535,7 +630,24 @@ VehicleInterfaceParams parse_vehicle_interface(const yaml::Node& n) {
   if (auto c = n.optional("setpoint_timeout")) p.setpoint_timeout_s = positive_s(*c);
   if (auto c = n.optional("setpoint_loss_hold")) p.setpoint_loss_hold_s = positive_s(*c);
   if (auto c = n.optional("command_timeout")) p.command_timeout_s = positive_s(*c);
+  if (auto c = n.optional("px4"); c && !c->raw().IsNull()) p.px4 = parse_px4(*c, agents);
   return p;
+}
+
+// Two PX4 vehicles on one topic namespace would read each other's commands.
+void check_px4_vehicles(const TeamConfig& cfg, const yaml::Node& root) {
+  std::map<std::string, int> ns;
+  std::map<int, int> instance;
+  for (const AgentSpec& a : cfg.agents) {
+    const Px4Vehicle v = cfg.px4_vehicle(a.id);
+    if (auto [it, fresh] = ns.emplace(v.ns, a.id); !fresh)
+      root.fail("vehicle.px4: agents " + std::to_string(it->second) + " and " +
+                std::to_string(a.id) + " share the PX4 topic namespace '" + v.ns + "'");
+    if (auto [it, fresh] = instance.emplace(v.instance, a.id); !fresh)
+      root.fail("vehicle.px4: agents " + std::to_string(it->second) + " and " +
+                std::to_string(a.id) + " share PX4 instance " + std::to_string(v.instance) +
+                " (MAV_SYS_ID " + std::to_string(v.system_id()) + ")");
+  }
 }
 
 SecurityParams parse_security(const yaml::Node& n) {
@@ -592,7 +704,36 @@ SecurityParams parse_security(const yaml::Node& n) {
 const char* to_string(Protection p) { return p == Protection::kSign ? "sign" : "encrypt"; }
 
 const char* to_string(VehicleInterface v) {
-  return v == VehicleInterface::kSetpoint ? "setpoint" : "motors";
+  switch (v) {
+    case VehicleInterface::kSetpoint:
+      return "setpoint";
+    case VehicleInterface::kPx4:
+      return "px4";
+    case VehicleInterface::kMotors:
+      break;
+  }
+  return "motors";
+}
+
+const char* to_string(Px4Messages m) {
+  switch (m) {
+    case Px4Messages::kV1_14:
+      return "v1.14";
+    case Px4Messages::kV1_16:
+      return "v1.16";
+    case Px4Messages::kV1_15:
+      break;
+  }
+  return "v1.15";
+}
+
+Px4Vehicle TeamConfig::px4_vehicle(int id) const {
+  if (auto it = vehicle.px4.agents.find(id); it != vehicle.px4.agents.end()) return it->second;
+  Px4Vehicle v;
+  for (std::size_t i = 0; i < agents.size(); ++i)
+    if (agents[i].id == id) v.instance = static_cast<int>(i);
+  v.ns = v.instance == 0 ? "" : "px4_" + std::to_string(v.instance);
+  return v;
 }
 
 const AgentSpec& TeamConfig::agent(int id) const {
@@ -706,7 +847,8 @@ TeamConfig parse_sections(const yaml::Node& root, bool designed) {
   if (auto s = root.optional("security"); s && !s->raw().IsNull())
     cfg.security = parse_security(*s);
   if (auto v = root.optional("vehicle"); v && !v->raw().IsNull())
-    cfg.vehicle = parse_vehicle_interface(*v);
+    cfg.vehicle = parse_vehicle_interface(*v, cfg.agents);
+  if (cfg.vehicle.interface == VehicleInterface::kPx4) check_px4_vehicles(cfg, root);
   cfg.fingerprint = fnv1a64(canonical_yaml(root));
   return cfg;
 }

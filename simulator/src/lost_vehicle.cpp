@@ -3,7 +3,7 @@
 namespace continuum::sim {
 
 LostVehicleAction lose_vehicle(World& world, int id, VehicleInterface interface) {
-  if (interface == VehicleInterface::kSetpoint) return LostVehicleAction::kAutopilotLands;
+  if (flies_setpoints(interface)) return LostVehicleAction::kAutopilotLands;
   world.stop_motors(id);
   return LostVehicleAction::kMotorsStopped;
 }

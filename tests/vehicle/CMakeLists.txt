@@ -1,4 +1,5 @@
-foreach(t test_mixer test_attitude_controller test_position_controller test_estimator)
+foreach(t test_mixer test_attitude_controller test_position_controller test_estimator
+    test_px4_surface)
   continuum_test(${t} SOURCES ${t}.cpp LIBS continuum_vehiclelib LABELS unit)
 endforeach()
 # The autopilot flies a simulated vehicle.

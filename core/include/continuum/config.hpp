@@ -115,11 +115,50 @@ enum class VehicleInterface {
   /// setpoints at the state rate and receives odometry; the autopilot (the same
   /// estimator, controllers and mixer) runs beside the physics in the simulator.
   kSetpoint,
+  /// A PX4 autopilot over its uXRCE-DDS topics (docs/px4.md): the agent flies
+  /// it in offboard mode with PX4's own types, topics, frames and QoS; the
+  /// simulator answers as PX4 does, with the setpoint interface's autopilot.
+  kPx4,
+};
+
+/// PX4 message layouts the px4 interface speaks (idl/px4/).
+enum class Px4Messages { kV1_14, kV1_15, kV1_16 };
+
+/// One agent's PX4 vehicle: its uXRCE-DDS instance and topic namespace.
+struct Px4Vehicle {
+  int instance = 0;  ///< PX4's instance N: MAV_SYS_ID = N + 1 is the commands' target
+  std::string ns;    ///< topic namespace ("" : none, rt/fmu/...; "px4_1": rt/px4_1/fmu/...)
+  int system_id() const { return instance + 1; }
+};
+
+/// The `vehicle.px4` section (docs/config.md, docs/px4.md).
+struct Px4Params {
+  Px4Messages messages = Px4Messages::kV1_15;  ///< key messages: v1.14 | v1.15 | v1.16
+  /// key stream_before_offboard (s): the offboard stream (OffboardControlMode
+  /// and setpoints) flows this long before the agent asks for offboard mode.
+  double stream_before_offboard_s = 1.0;
+  /// key ack_timeout (s): a command unanswered this long is sent again...
+  double ack_timeout_s = 0.5;
+  /// key command_attempts: ...this many times in all, then the agent gives up.
+  int command_attempts = 3;
+  /// key odometry_timeout (s): a flying agent without VehicleOdometry this long fails safe.
+  double odometry_timeout_s = 0.5;
+  /// key agents: per agent id, {instance, namespace}; an agent not listed is
+  /// instance = its index in the agents list, namespace px4_<instance> (none for 0).
+  std::map<int, Px4Vehicle> agents;
+  /// Simulator only (tests): key deny_arming, the agents whose vehicles deny arming.
+  std::vector<int> deny_arming;
+  /// Simulator only (tests): key leave_offboard {agent, at}: that vehicle
+  /// leaves offboard at simulated time `at` (s), as PX4 does on a mode switch
+  /// by its pilot, and runs its offboard-loss failsafe. agent 0: none.
+  int leave_offboard_agent = 0;
+  double leave_offboard_at_s = 0.0;
 };
 
 /// The `vehicle` section.
 struct VehicleInterfaceParams {
-  VehicleInterface interface = VehicleInterface::kMotors;  ///< key interface: motors | setpoint
+  VehicleInterface interface =
+      VehicleInterface::kMotors;  ///< key interface: motors | setpoint | px4
   /// key setpoint_timeout (s, simulated): the autopilot that has had no
   /// setpoint for this long holds its position (PX4's offboard loss, COM_OF_LOSS_T)...
   double setpoint_timeout_s = 0.5;
@@ -129,7 +168,12 @@ struct VehicleInterfaceParams {
   /// vehicle's ESCs stop driving the motors once no MotorCommand has come for
   /// this long (signal loss; sim::EscWatchdog), until one comes.
   double command_timeout_s = 0.5;
+  Px4Params px4;  ///< the `vehicle.px4` section (interface px4)
 };
+
+/// Whether the agent sends setpoints (setpoint or px4): the flight stack's
+/// outer half runs in the agent, the autopilot beside the physics.
+inline bool flies_setpoints(VehicleInterface v) { return v != VehicleInterface::kMotors; }
 
 struct TeamConfig {
   std::string file;
@@ -158,10 +202,13 @@ struct TeamConfig {
   /// One leader and no other agent: the single-vehicle characterisation team,
   /// to which the formation checks (weights, Theorem 1) do not apply.
   bool single_vehicle() const;
+  /// Agent id's PX4 vehicle (vehicle.px4.agents, or the default of its index).
+  Px4Vehicle px4_vehicle(int id) const;
 };
 
 const char* to_string(Protection p);        ///< "encrypt" / "sign"
-const char* to_string(VehicleInterface v);  ///< "motors" / "setpoint"
+const char* to_string(VehicleInterface v);  ///< "motors" / "setpoint" / "px4"
+const char* to_string(Px4Messages m);       ///< "v1.14" / "v1.15" / "v1.16"
 
 /// Loads, applies `--set` overrides, validates. Throws yaml::ConfigError.
 TeamConfig load_team_config(const std::string& file,
