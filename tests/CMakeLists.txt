@@ -23,7 +23,7 @@ function(continuum_test name)
   gtest_discover_tests(${name} PROPERTIES ${props} DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(sub layout core config vehicle simulator agent monitor record dds e2e tools deploy faults security bench docker)
+foreach(sub layout core config vehicle simulator agent monitor record dds e2e px4 tools deploy faults security bench docker)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${sub}/CMakeLists.txt)
     add_subdirectory(${sub})
   endif()

@@ -1,4 +1,4 @@
-add_library(continuum_agent_node agent_node.cpp)
+add_library(continuum_agent_node agent_node.cpp px4_link.cpp)
 target_include_directories(continuum_agent_node PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(continuum_agent_node PUBLIC continuum_agentlib continuum_node)
 target_compile_options(continuum_agent_node PRIVATE ${CONTINUUM_WARNINGS})

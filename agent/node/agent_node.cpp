@@ -4,9 +4,9 @@
 #include <chrono>
 #include <cstdio>
 
-#include "continuum/node/convert_roles.hpp"
 #include "continuum/dds/deadlines.hpp"
 #include "continuum/dds/topics.hpp"
+#include "continuum/node/convert_roles.hpp"
 
 namespace continuum::agent {
 
@@ -35,11 +35,12 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
   const double state_deadline = dds::state_deadline_s(cfg);
   // The simulator and teammates learn that this process died within one lease.
   alive_ = std::make_unique<dds::AliveToken>(participant_, dds::topics::alive(id), lease_s);
-  if (setpoint_interface())
+  const bool px4 = cfg.vehicle.interface == VehicleInterface::kPx4;
+  if (cfg.vehicle.interface == VehicleInterface::kSetpoint)
     setpoint_ = std::make_unique<dds::Writer<msg::SetpointCommand, msg::SetpointCommandPubSubType>>(
         participant_, dds::topics::setpoint(id), dds::Qos::kStream,
         dds::Watch{control_deadline, {}});
-  else
+  else if (!px4)
     command_ = std::make_unique<dds::Writer<msg::MotorCommand, msg::MotorCommandPubSubType>>(
         participant_, dds::topics::command(id), dds::Qos::kStream,
         dds::Watch{control_deadline, {}});
@@ -85,7 +86,10 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
     std::lock_guard<std::mutex> lock(mutex_);
     sup_.frame_deadline();
   };
-  if (setpoint_interface())
+  if (px4)
+    px4_ = make_px4_link(participant_, id, cfg, opt.time_mode,
+                         [this](const msg::VehicleFrame& f) { on_frame(f); });
+  else if (setpoint_interface())
     vehicle_ = std::make_unique<dds::Reader<msg::VehicleFrame, msg::VehicleFramePubSubType>>(
         participant_, dds::topics::odometry(id), dds::Qos::kStream,
         [this](const msg::VehicleFrame& f) { on_frame(f); },
@@ -105,6 +109,7 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
 }
 
 AgentNode::~AgentNode() {
+  px4_.reset();
   sensors_.reset();
   vehicle_.reset();
   sim_alive_.reset();
@@ -191,12 +196,14 @@ void AgentNode::step(const Frame& f) {
   write_answer(tick);
 }
 
-void AgentNode::write_answer(std::uint64_t tick) {
+void AgentNode::write_answer(std::uint64_t tick, bool again) {
   const bool done = [this] {
     std::lock_guard<std::mutex> lock(mutex_);
     return sup_.done();
   }();
-  if (setpoint_) {
+  if (px4_)
+    px4_->answer(tick, static_cast<double>(tick) / cfg_.sim.control_rate_hz, last_setpoint_, again);
+  else if (setpoint_) {
     msg::SetpointCommand out = dds::to_msg(tick, last_setpoint_);
     out.flight_done(done);
     setpoint_->write(out);
@@ -244,7 +251,7 @@ void AgentNode::handle(const Frame& f) {
   if (v == FrameOrder::Verdict::kStep)
     step(f);
   else if (v == FrameOrder::Verdict::kAnswerAgain)
-    write_answer(tick_of(f));
+    write_answer(tick_of(f), true);
 }
 
 void AgentNode::run(const std::atomic<bool>& stop) {
@@ -261,7 +268,7 @@ void AgentNode::run(const std::atomic<bool>& stop) {
       std::unique_lock<std::mutex> lock(mutex_);
       const auto turn = sup_.turn(wall_now_s(), frames_seen_.load(), vehicle_link_matched());
       failsafe = turn == Supervisor::Turn::kFailsafe;
-      if (turn != Supervisor::Turn::kGoOn) break;
+      if (turn != Supervisor::Turn::kGoOn || (px4_ && px4_->down(wall_now_s()))) break;
       if (!cv_.wait_for(lock, kTurn, [&] { return !frames_.empty(); })) {
         if (sup_.idle(wall_now_s(), frames_seen_.load())) return;
         continue;
@@ -279,19 +286,10 @@ void AgentNode::run(const std::atomic<bool>& stop) {
     // Nothing ticks any more; on a real vehicle this is the onboard failsafe.
     std::lock_guard<std::mutex> step_lock(step_mutex_);
     stack_.failsafe();
+    if (px4_) px4_->land(stack_.status().stamp_s);
   }
   std::lock_guard<std::mutex> lock(mutex_);
   running_ = false;
-}
-
-bool AgentNode::mission_started() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return sup_.started();
-}
-
-Supervisor::Report AgentNode::report() const {
-  std::lock_guard<std::mutex> lock(mutex_);
-  return sup_.report();
 }
 
 }  // namespace continuum::agent

@@ -17,6 +17,7 @@
 //                                              and every other leader
 //          continuum/agent/<j>/alive           in-neighbours' and other leaders' tokens
 //          continuum/sim/alive                 the simulator's token
+//   px4:   PX4's topics instead of the setpoint pair (px4_link.hpp)
 #pragma once
 
 #include <atomic>
@@ -37,6 +38,7 @@
 #include "continuum/dds/dds.hpp"
 #include "continuum/sample_check.hpp"
 #include "continuumPubSubTypes.h"
+#include "px4_link.hpp"
 
 namespace continuum::agent {
 
@@ -72,15 +74,23 @@ class AgentNode {
   std::size_t in_neighbour_readers() const { return neighbors_.size(); }
   /// The simulator's frames for this vehicle (sensors or odometry) are matched.
   bool vehicle_link_matched() const {
-    return (sensors_ ? sensors_->matched() : vehicle_->matched()) > 0;
+    return (px4_ ? px4_->matched() : sensors_ ? sensors_->matched() : vehicle_->matched()) > 0;
   }
+  /// px4: PX4 refused, left offboard, or stopped sending odometry (said on stderr).
+  bool vehicle_failed() const { return px4_ && px4_->failed(); }
   /// The MissionCommand has reached the flight stack: the vehicle is flying its plan.
-  bool mission_started() const;
+  bool mission_started() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return sup_.started();
+  }
   /// Mocap fixes, IMU samples and attitude estimates of the sensor frames rejected.
   const RejectCounts& rejected_sensors() const { return sensor_gate_.rejects(); }
   /// The teammates' states, the simulator's loss and the refused mission
   /// (Supervisor::Report).
-  Supervisor::Report report() const;
+  Supervisor::Report report() const {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return sup_.report();
+  }
 
  private:
   /// What the simulator sends this vehicle each exchange: a SensorFrame
@@ -93,12 +103,12 @@ class AgentNode {
   static double time_of(const Frame& f) {
     return std::visit([](const auto& m) { return m.time_s(); }, f);
   }
-  bool setpoint_interface() const { return cfg_.vehicle.interface == VehicleInterface::kSetpoint; }
+  bool setpoint_interface() const { return flies_setpoints(cfg_.vehicle.interface); }
   void on_frame(const Frame& f);  ///< DDS thread: inline, or queued for run()
   void handle(const Frame& f);    ///< dedupe, then step; serialised
   void step(const Frame& f);
-  /// The answer to the frame of `tick` (re-sent unchanged for a repeated frame).
-  void write_answer(std::uint64_t tick);
+  /// The answer to the frame of `tick` (re-sent unchanged for a repeated frame, `again`).
+  void write_answer(std::uint64_t tick, bool again = false);
   void publish_state(std::uint64_t tick);
   /// Carries out the supervisor's actions; t_s: the step's simulated time
   /// (the actions of a received sample log none).
@@ -124,6 +134,7 @@ class AgentNode {
       leaders_;
   std::vector<std::unique_ptr<dds::AliveWatch>> watches_;  ///< their liveliness
   std::unique_ptr<dds::AliveWatch> sim_alive_;
+  std::unique_ptr<Px4Link> px4_;  ///< px4 interface: instead of setpoint_ and vehicle_
 
   std::mutex step_mutex_;  ///< one frame at a time, whichever thread takes it
   FrameOrder order_;       ///< step thread (step_mutex_)

@@ -138,6 +138,10 @@ nlohmann::json stats_json(int id, const continuum::agent::AgentNode& node) {
   return j;
 }
 
+/// px4 interface: PX4 denied arming or offboard mode, left offboard, or
+/// stopped sending odometry (docs/px4.md); the launcher names the agent.
+constexpr int kExitVehicleLost = 5;
+
 // After the node stopped: the statistics, the rejects, and the exit status.
 int finish(const Cli& c, const continuum::agent::AgentNode& node) {
   const int id = c.id;
@@ -164,6 +168,14 @@ int finish(const Cli& c, const continuum::agent::AgentNode& node) {
   if (report.refusal) {
     std::fprintf(stderr, "continuum-agent %d: %s\n", id, report.refusal->c_str());
     return 2;
+  }
+  if (node.vehicle_failed()) {
+    // The line that says why came when it happened (docs/px4.md).
+    std::fprintf(stderr,
+                 "continuum-agent %d: its PX4 vehicle is out of offboard control: exiting with "
+                 "status %d\n",
+                 id, kExitVehicleLost);
+    return kExitVehicleLost;
   }
   return 0;
 }

@@ -215,6 +215,14 @@ void apply_preset(EndpointQos& q, Qos qos, int keep_all_samples) {
       q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
       q.history().depth = 1;
       break;
+    case Qos::kPx4Out:
+    case Qos::kPx4In:
+      // The writer of kPx4Out turns transient local in writer_qos.
+      q.reliability().kind = fdds::BEST_EFFORT_RELIABILITY_QOS;
+      q.durability().kind = fdds::VOLATILE_DURABILITY_QOS;
+      q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
+      q.history().depth = 8;
+      break;
   }
 }
 
@@ -229,6 +237,7 @@ fdds::DataWriterQos writer_qos(const Participant& p, Qos qos, const Watch& watch
   fdds::DataWriterQos q;
   p.publisher()->get_default_datawriter_qos(q);
   apply_preset(q, qos, 512);
+  if (qos == Qos::kPx4Out) q.durability().kind = fdds::TRANSIENT_LOCAL_DURABILITY_QOS;
   if (qos == Qos::kLossless) {
     // KEEP_LAST on the writer side: a reliable KEEP_ALL writer blocks once a
     // reader has left 512 samples unacknowledged, and a reader in a killed

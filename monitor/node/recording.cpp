@@ -197,6 +197,8 @@ std::shared_ptr<StreamTaps::Tap> tap_stream(dds::Participant& p, Recording& rec,
 StreamTaps::StreamTaps(dds::Participant& p, const TeamConfig& cfg, const std::vector<int>& ids,
                        Recording& rec) {
   const double rate = rec.control_rate_hz();
+  // PX4's topics are not recorded (docs/px4.md): no taps for them.
+  if (cfg.vehicle.interface == VehicleInterface::kPx4) return;
   for (const int id : ids) {
     if (cfg.vehicle.interface == VehicleInterface::kSetpoint) {
       taps_.push_back(tap_stream<msg::VehicleFrame, msg::VehicleFramePubSubType>(

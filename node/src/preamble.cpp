@@ -39,6 +39,10 @@ Started start(CLI::App& app, int argc, char** argv, const char* program, const C
   }
   if (check)
     if (const std::string err = check(*s.config); !err.empty()) return bad(err);
+  // The team's permissions grant no PX4 topic, and PX4's Micro XRCE-DDS Agent
+  // would need an identity of its own (docs/px4.md).
+  if (!o.security.empty() && s.config->vehicle.interface == VehicleInterface::kPx4)
+    return bad("--security: vehicle.interface px4 is not secured (docs/px4.md)");
   if (!o.security.empty())
     if (const std::string err = dds::check_identity_dir(o.security, o.domain, identity(*s.config));
         !err.empty())

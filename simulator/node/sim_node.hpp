@@ -9,6 +9,8 @@
 // vehicle.command_timeout at most (then the ESCs stop driving the motors,
 // sim::EscWatchdog). The round's rules (re-send, give up, all done) are
 // sim::LockstepRound's, what a lost vehicle does is sim::lose_vehicle's.
+// PX4 interface: the setpoint interface's exchange on PX4's own topics, types
+// and QoS, PX4's offboard rules sim::Px4Vehicle's (docs/px4.md).
 //
 // Topics (docs/topics.md), with their QoS preset (dds::Qos):
 //   writes continuum/sim/vehicle/<id>/sensors   kStream   (DEADLINE in real time), motors
@@ -18,6 +20,9 @@
 //   reads  continuum/agent/<id>/motor_command   kStream   (DEADLINE in real time), motors
 //          continuum/agent/<id>/setpoint        kStream   (DEADLINE in real time), setpoint
 //          continuum/agent/<id>/alive           each agent's token
+//   px4:   writes rt/[<ns>/]fmu/out/vehicle_odometry, vehicle_status[_v1], vehicle_command_ack
+//                 kPx4Out; reads rt/[<ns>/]fmu/in/trajectory_setpoint, offboard_control_mode,
+//                 vehicle_command kPx4In (per vehicle; <ns> vehicle.px4, docs/topics.md)
 //          continuum/mission                    kLatched
 #pragma once
 
@@ -119,7 +124,12 @@ class SimNode {
   };
   class MotorLinks;
   class SetpointLinks;
+  /// PX4: PX4's odometry, status and acks out, its setpoints, offboard
+  /// stream and commands in (px4_links.cpp), one per message layout.
+  template <class Layout>
+  class Px4Links;
   std::unique_ptr<Links> make_links(double deadline_s);
+  std::unique_ptr<Links> make_px4_links();
 
   struct Vehicle {
     int id;

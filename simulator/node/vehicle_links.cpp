@@ -170,6 +170,7 @@ class SimNode::SetpointLinks final : public SimNode::Links {
 };
 
 std::unique_ptr<SimNode::Links> SimNode::make_links(double deadline_s) {
+  if (cfg_.vehicle.interface == VehicleInterface::kPx4) return make_px4_links();
   if (cfg_.vehicle.interface == VehicleInterface::kSetpoint)
     return std::make_unique<SetpointLinks>(*this, deadline_s);
   return std::make_unique<MotorLinks>(*this, deadline_s);

@@ -272,6 +272,50 @@ TEST(TeamConfig, VehicleTimeoutsDefaultsAndLimits) {
                                        "vehicle.setpoint_timeout=0"});
 }
 
+TEST(TeamConfig, Px4InterfaceKeysDefaultsAndLimits) {
+  const TeamConfig d = load_team_config(kFiveAgent, {"vehicle.interface=px4"});
+  EXPECT_EQ(d.vehicle.interface, VehicleInterface::kPx4);
+  EXPECT_TRUE(flies_setpoints(d.vehicle.interface));
+  EXPECT_STREQ(to_string(d.vehicle.interface), "px4");
+  EXPECT_EQ(d.vehicle.px4.messages, Px4Messages::kV1_15);
+  EXPECT_DOUBLE_EQ(d.vehicle.px4.stream_before_offboard_s, 1.0);
+  EXPECT_EQ(d.vehicle.px4.command_attempts, 3);
+  // Instances by the agents' order, PX4 SITL's namespaces, MAV_SYS_ID = N + 1.
+  EXPECT_EQ(d.px4_vehicle(1).instance, 0);
+  EXPECT_EQ(d.px4_vehicle(1).ns, "");
+  EXPECT_EQ(d.px4_vehicle(1).system_id(), 1);
+  EXPECT_EQ(d.px4_vehicle(5).instance, 4);
+  EXPECT_EQ(d.px4_vehicle(5).ns, "px4_4");
+  const TeamConfig c = load_team_config(
+      kFiveAgent, {"vehicle.interface=px4", "vehicle.px4.messages=v1.14",
+                   "vehicle.px4.agents={1: {instance: 7}, 2: {instance: 8, namespace: drone_b}}",
+                   "vehicle.px4.deny_arming=[3]", "vehicle.px4.leave_offboard={agent: 5, at: 12}"});
+  EXPECT_EQ(c.vehicle.px4.messages, Px4Messages::kV1_14);
+  EXPECT_EQ(c.px4_vehicle(1).ns, "px4_7");
+  EXPECT_EQ(c.px4_vehicle(1).system_id(), 8);
+  EXPECT_EQ(c.px4_vehicle(2).ns, "drone_b");
+  EXPECT_EQ(c.vehicle.px4.deny_arming, std::vector<int>{3});
+  EXPECT_EQ(c.vehicle.px4.leave_offboard_agent, 5);
+  EXPECT_DOUBLE_EQ(c.vehicle.px4.leave_offboard_at_s, 12.0);
+  expect_each_rejected_naming_its_key(
+      {"vehicle.interface=mavlink", "vehicle.px4.messages=v1.13", "vehicle.px4.ack_timeout=0",
+       "vehicle.px4.command_attempts=0", "vehicle.px4.deny_arming=[9]",
+       "vehicle.px4.leave_offboard={agent: 9, at: 1}", "vehicle.px4.agents={9: {instance: 1}}",
+       "vehicle.px4.agents={1: {instance: 300}}",
+       "vehicle.px4.agents={1: {instance: 1, namespace: a/b}}"});
+  // Two vehicles on one namespace or instance would read each other's commands.
+  for (const char* clash : {"vehicle.px4.agents={1: {instance: 1}}",
+                            "vehicle.px4.agents={1: {instance: 9, namespace: px4_1}}"}) {
+    try {
+      load_team_config(kFiveAgent, {"vehicle.interface=px4", clash});
+      ADD_FAILURE() << "accepted " << clash;
+    } catch (const ConfigError& e) {
+      EXPECT_NE(std::string(e.what()).find("vehicle.px4: agents 1 and 2 share"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(TeamConfig, OverrideReachesListElements) {
   const TeamConfig c = load_team_config(kFiveAgent, {"plan.waypoints.1.scale=0.9"});
   EXPECT_NEAR((c.plan.waypoints[1].leaders.at(1) - c.plan.waypoints[1].leaders.at(2)).norm(),

@@ -12,3 +12,5 @@ continuum_test(test_e2e_scale SOURCES test_scale.cpp run.cpp
   LIBS nlohmann_json::nlohmann_json LABELS scale SERIAL)
 continuum_test(test_e2e_local_teams SOURCES test_local_teams.cpp run.cpp
   LIBS nlohmann_json::nlohmann_json LABELS e2e SERIAL)
+continuum_test(test_e2e_px4 SOURCES test_px4_flights.cpp run.cpp
+  LIBS nlohmann_json::nlohmann_json LABELS e2e SERIAL)

@@ -16,8 +16,8 @@ Quat yaw_quat(double yaw_rad) { return Quat(Eigen::AngleAxisd(yaw_rad, Vec3::Uni
 
 void expect_same_rotation(const Quat& a, const Quat& b) {
   // q and -q are one rotation.
-  EXPECT_NEAR(std::abs(a.dot(b)), 1.0, 1e-9) << a.coeffs().transpose() << " vs "
-                                             << b.coeffs().transpose();
+  EXPECT_NEAR(std::abs(a.dot(b)), 1.0, 1e-9)
+      << a.coeffs().transpose() << " vs " << b.coeffs().transpose();
 }
 
 TEST(Px4Frames, PositionAndVelocityEnuToNed) {
@@ -58,9 +58,10 @@ TEST(Px4Frames, QuaternionOfALevelYawOf30Degrees) {
 TEST(Px4Frames, QuaternionMapsBodyVectorsConsistently) {
   // Any attitude: rotating a body vector then converting the world vector
   // equals converting both and rotating in PX4's frames.
-  const Quat q_enu = (Eigen::AngleAxisd(0.3, Vec3::UnitX()) * Eigen::AngleAxisd(-0.2, Vec3::UnitY()) *
-                      Eigen::AngleAxisd(1.1, Vec3::UnitZ()))
-                         .normalized();
+  const Quat q_enu =
+      (Eigen::AngleAxisd(0.3, Vec3::UnitX()) * Eigen::AngleAxisd(-0.2, Vec3::UnitY()) *
+       Eigen::AngleAxisd(1.1, Vec3::UnitZ()))
+          .normalized();
   const Quat q_ned = enu_flu_to_ned_frd(q_enu);
   const Vec3 body_flu(0.4, -1.2, 2.0);
   const Vec3 a = enu_to_ned(q_enu * body_flu);

@@ -69,6 +69,10 @@ Check secure_options(Options& opt, const TeamConfig& cfg, std::optional<TempDir>
     return Refusal{
         "security.enabled and --discovery-server do not go together with Fast DDS 2.9 (no "
         "secure discovery server before 2.10; docs/security.md)"};
+  if (secure && cfg.vehicle.interface == VehicleInterface::kPx4)
+    return Refusal{
+        "vehicle.interface px4 is not secured: PX4's uXRCE-DDS topics are outside the team's "
+        "permissions (docs/px4.md)"};
   opt.secure = secure;
   if (!secure) return std::nullopt;
   if (opt.pki.empty()) opt.pki = cfg.security.pki;

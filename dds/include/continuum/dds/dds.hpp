@@ -47,6 +47,12 @@ enum class Qos {
   kLossless,
   /// Commands for late joiners too (mission start): reliable, transient local, keep last 1.
   kLatched,
+  /// PX4's fmu/out topics (docs/px4.md): PX4's uXRCE-DDS writers are best
+  /// effort and transient local, its readers' peers best effort and volatile
+  /// (a reliable reader never matches them); keep last 8.
+  kPx4Out,
+  /// PX4's fmu/in topics: PX4 reads them best effort and volatile; keep last 8.
+  kPx4In,
 };
 
 /// CONTINUUM_DDS_TRACE set (to anything): every participant of this process

@@ -1,0 +1,114 @@
+// vehicle.interface = px4: the agents fly the simulator's PX4 surface over
+// PX4's own topics, types and QoS (docs/px4.md), in lockstep.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "run.hpp"
+
+using continuum::test::bin;
+using continuum::test::run;
+using continuum::test::source;
+using nlohmann::json;
+
+namespace {
+
+struct Flight {
+  int status = -1;
+  std::string err;
+  json j;
+};
+
+Flight launch(const std::string& config, const std::vector<std::string>& extra) {
+  std::vector<std::string> argv{bin("continuum-launch"), source(config), "--json", "--set",
+                                "vehicle.interface=px4"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  const auto r = run(argv, 300);
+  Flight f{r.status, r.err, json::object()};
+  try {
+    f.j = json::parse(r.out);
+  } catch (const json::exception& e) {
+    ADD_FAILURE() << "stdout is not JSON: " << e.what() << "\n" << r.err;
+  }
+  return f;
+}
+
+std::string tail(const std::string& s) { return s.substr(s.size() > 6000 ? s.size() - 6000 : 0); }
+
+json flight_figures(const json& j) {
+  json f = j.at("agents");
+  f["constraints"] = j.at("monitor").at("constraints");
+  f["sim_time_s"] = j.at("sim_time_s");
+  return f;
+}
+
+}  // namespace
+
+TEST(Px4Flight, FiveAgentTeamHoldsEveryConstraintTwiceIdentically) {
+  const Flight a = launch("config/five_agent.yaml", {});
+  ASSERT_EQ(a.status, 0) << tail(a.err);
+  ASSERT_TRUE(a.j.contains("monitor")) << a.j.dump(2);
+  EXPECT_TRUE(a.j["monitor"]["held"].get<bool>());
+  for (const char* c : {"containment", "collision", "local_deviation", "global_deviation"})
+    EXPECT_GT(a.j["monitor"]["constraints"][c]["worst_margin_m"].get<double>(), 0.0) << c;
+  EXPECT_TRUE(a.j["sim"]["flight_done"].get<bool>()) << a.j["sim"].dump(2);
+  EXPECT_TRUE(a.j["sim"]["lost_agents"].empty()) << a.j["sim"].dump(2);
+  EXPECT_EQ(a.j["sim"]["contacts"], 0);
+  const Flight b = launch("config/five_agent.yaml", {});
+  ASSERT_EQ(b.status, 0) << tail(b.err);
+  EXPECT_EQ(flight_figures(a.j).dump(), flight_figures(b.j).dump());
+  // Beside the motors interface's recorded figures (tests/e2e/recorded).
+  std::ifstream in(source("tests/e2e/recorded/five_agent.json"));
+  const json motors = json::parse(in);
+  for (int id = 1; id <= 5; ++id) {
+    const std::string key = "agent." + std::to_string(id) + ".global_deviation";
+    const json& g = a.j["agents"][std::to_string(id)]["global_deviation"];
+    std::printf("agent %d global deviation: px4 mean %.4f max %.4f m, motors mean %.4f m\n", id,
+                g["mean"].get<double>(), g["max"].get<double>(), motors[key][0].get<double>());
+    EXPECT_LT(g["mean"].get<double>(), motors[key][0].get<double>() + 0.03) << "agent " << id;
+  }
+}
+
+TEST(Px4Flight, DeniedArmingExitsTheAgentWithAClearMessageAndTheLauncherNamesIt) {
+  const Flight f = launch("config/single_square.yaml", {"--set", "vehicle.px4.deny_arming=[1]"});
+  EXPECT_EQ(f.status, 4) << tail(f.err);
+  EXPECT_NE(f.err.find("continuum-sim: agent 1: PX4 denied command 400"), std::string::npos)
+      << tail(f.err);
+  EXPECT_NE(f.err.find("continuum-agent 1: PX4 arming denied at t = "), std::string::npos)
+      << tail(f.err);
+  EXPECT_NE(f.err.find("out of offboard control: exiting with status 5"), std::string::npos)
+      << tail(f.err);
+  EXPECT_EQ(f.j["outcome"], "agent_failed") << f.j.dump(2);
+  EXPECT_EQ(f.j["processes"]["agent 1"], "exited with status 5") << f.j.dump(2);
+  EXPECT_NE(f.err.find("agent 1 exited with status 5"), std::string::npos) << tail(f.err);
+  // It never flew: on the ground, nothing crashed.
+  EXPECT_EQ(f.j["sim"]["crashes"], json::array()) << f.j["sim"].dump(2);
+}
+
+TEST(Px4Flight, LeavingOffboardMidFlightIsALostVehicleForTheTeam) {
+  // Follower 5's PX4 switches out of offboard 5 s into the plan (7.125 s).
+  const Flight f = launch("config/five_agent.yaml",
+                          {"--set", "vehicle.px4.leave_offboard={agent: 5, at: 12.0}"});
+  EXPECT_EQ(f.status, 4) << tail(f.err);
+  EXPECT_NE(f.err.find("continuum-sim: agent 5: PX4 left offboard at t = 12.0"), std::string::npos)
+      << tail(f.err);
+  EXPECT_NE(f.err.find("continuum-agent 5: PX4 offboard lost at t = 12.0"), std::string::npos)
+      << tail(f.err);
+  const json& j = f.j;
+  EXPECT_EQ(j["outcome"], "agent_failed") << j.dump(2);
+  EXPECT_EQ(j["processes"]["agent 5"], "exited with status 5") << j.dump(2);
+  for (const char* p : {"agent 1", "agent 2", "agent 3", "agent 4", "sim"})
+    EXPECT_EQ(j["processes"][p], "exited with status 0") << p << "\n" << tail(f.err);
+  const json& sim = j["sim"];
+  ASSERT_TRUE(sim["lost_agents"].contains("5")) << sim.dump(2);
+  EXPECT_EQ(sim["lost_agents"].size(), 1u) << sim.dump(2);
+  EXPECT_GE(sim["lost_agents"]["5"].get<double>(), 12.0) << sim.dump(2);
+  EXPECT_EQ(sim["crashes"], json::array()) << sim.dump(2);  // PX4's failsafe landed it
+  EXPECT_EQ(sim["contacts"], 0) << sim.dump(2);
+  EXPECT_TRUE(sim["flight_done"].get<bool>()) << sim.dump(2);
+  const json& mon = j["monitor"];
+  EXPECT_TRUE(mon["lost_agents"].contains("5")) << mon.dump(2);
+  EXPECT_TRUE(mon["constraints"]["collision"]["held"].get<bool>()) << mon.dump(2);
+}
