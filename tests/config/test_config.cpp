@@ -274,10 +274,10 @@ TEST(TeamConfig, VehicleTimeoutsDefaultsAndLimits) {
 
 TEST(TeamConfig, Px4InterfaceKeysDefaultsAndLimits) {
   const TeamConfig d = load_team_config(kFiveAgent, {"vehicle.interface=px4"});
-  EXPECT_EQ(d.vehicle.interface, VehicleInterface::kPx4);
+  EXPECT_EQ(d.vehicle.interface, continuum::VehicleInterface::kPx4);
   EXPECT_TRUE(flies_setpoints(d.vehicle.interface));
   EXPECT_STREQ(to_string(d.vehicle.interface), "px4");
-  EXPECT_EQ(d.vehicle.px4.messages, Px4Messages::kV1_15);
+  EXPECT_EQ(d.vehicle.px4.messages, continuum::Px4Messages::kV1_15);
   EXPECT_DOUBLE_EQ(d.vehicle.px4.stream_before_offboard_s, 1.0);
   EXPECT_EQ(d.vehicle.px4.command_attempts, 3);
   // Instances by the agents' order, PX4 SITL's namespaces, MAV_SYS_ID = N + 1.
@@ -290,7 +290,7 @@ TEST(TeamConfig, Px4InterfaceKeysDefaultsAndLimits) {
       kFiveAgent, {"vehicle.interface=px4", "vehicle.px4.messages=v1.14",
                    "vehicle.px4.agents={1: {instance: 7}, 2: {instance: 8, namespace: drone_b}}",
                    "vehicle.px4.deny_arming=[3]", "vehicle.px4.leave_offboard={agent: 5, at: 12}"});
-  EXPECT_EQ(c.vehicle.px4.messages, Px4Messages::kV1_14);
+  EXPECT_EQ(c.vehicle.px4.messages, continuum::Px4Messages::kV1_14);
   EXPECT_EQ(c.px4_vehicle(1).ns, "px4_7");
   EXPECT_EQ(c.px4_vehicle(1).system_id(), 8);
   EXPECT_EQ(c.px4_vehicle(2).ns, "drone_b");

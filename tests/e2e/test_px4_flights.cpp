@@ -71,20 +71,30 @@ TEST(Px4Flight, FiveAgentTeamHoldsEveryConstraintTwiceIdentically) {
   }
 }
 
+// A follower: the team flies on without it (a lone vehicle's loss has no
+// teammate whose states show it, so the monitor would wait for it).
 TEST(Px4Flight, DeniedArmingExitsTheAgentWithAClearMessageAndTheLauncherNamesIt) {
-  const Flight f = launch("config/single_square.yaml", {"--set", "vehicle.px4.deny_arming=[1]"});
+  const Flight f = launch("config/five_agent.yaml", {"--set", "vehicle.px4.deny_arming=[5]"});
   EXPECT_EQ(f.status, 4) << tail(f.err);
-  EXPECT_NE(f.err.find("continuum-sim: agent 1: PX4 denied command 400"), std::string::npos)
+  EXPECT_NE(f.err.find("continuum-sim: agent 5: PX4 denied command 400"), std::string::npos)
       << tail(f.err);
-  EXPECT_NE(f.err.find("continuum-agent 1: PX4 arming denied at t = "), std::string::npos)
+  EXPECT_NE(f.err.find("continuum-agent 5: PX4 arming denied at t = "), std::string::npos)
       << tail(f.err);
-  EXPECT_NE(f.err.find("out of offboard control: exiting with status 5"), std::string::npos)
+  EXPECT_NE(f.err.find("continuum-agent 5: its PX4 vehicle is out of offboard control: exiting "
+                       "with status 5"),
+            std::string::npos)
+      << tail(f.err);
+  EXPECT_NE(f.err.find("continuum-launch: agent 5 exited with status 5"), std::string::npos)
       << tail(f.err);
   EXPECT_EQ(f.j["outcome"], "agent_failed") << f.j.dump(2);
-  EXPECT_EQ(f.j["processes"]["agent 1"], "exited with status 5") << f.j.dump(2);
-  EXPECT_NE(f.err.find("agent 1 exited with status 5"), std::string::npos) << tail(f.err);
-  // It never flew: on the ground, nothing crashed.
-  EXPECT_EQ(f.j["sim"]["crashes"], json::array()) << f.j["sim"].dump(2);
+  EXPECT_EQ(f.j["processes"]["agent 5"], "exited with status 5") << f.j.dump(2);
+  const json& sim = f.j["sim"];
+  ASSERT_TRUE(sim["lost_agents"].contains("5")) << sim.dump(2);
+  EXPECT_LT(sim["lost_agents"]["5"].get<double>(), 7.125) << sim.dump(2);  // before the plan
+  // It never flew: nothing crashed, and the others finished.
+  EXPECT_EQ(sim["crashes"], json::array()) << sim.dump(2);
+  EXPECT_TRUE(sim["flight_done"].get<bool>()) << sim.dump(2);
+  EXPECT_TRUE(f.j["monitor"]["lost_agents"].contains("5")) << f.j["monitor"].dump(2);
 }
 
 TEST(Px4Flight, LeavingOffboardMidFlightIsALostVehicleForTheTeam) {
