@@ -122,3 +122,18 @@ TEST(Px4Flight, LeavingOffboardMidFlightIsALostVehicleForTheTeam) {
   EXPECT_TRUE(mon["lost_agents"].contains("5")) << mon.dump(2);
   EXPECT_TRUE(mon["constraints"]["collision"]["held"].get<bool>()) << mon.dump(2);
 }
+
+// PX4's topics are outside the team's DDS Security permissions: refused
+// before anything starts (docs/px4.md).
+TEST(Px4Flight, SecureIsRefusedWithAClearMessage) {
+  const auto l = run({bin("continuum-launch"), source("config/five_agent.yaml"), "--secure",
+                      "--set", "vehicle.interface=px4"},
+                     60);
+  EXPECT_EQ(l.status, 2) << l.err;
+  EXPECT_NE(l.err.find("vehicle.interface px4 is not secured"), std::string::npos) << l.err;
+  const auto a = run({bin("continuum-agent"), "--config", source("config/five_agent.yaml"), "--id",
+                      "1", "--set", "vehicle.interface=px4", "--security", "/nonexistent"},
+                     60);
+  EXPECT_EQ(a.status, 2) << a.err;
+  EXPECT_NE(a.err.find("vehicle.interface px4 is not secured"), std::string::npos) << a.err;
+}
