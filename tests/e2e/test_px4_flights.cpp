@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
 
 #include "run.hpp"
 
@@ -46,7 +48,7 @@ json flight_figures(const json& j) {
 
 }  // namespace
 
-TEST(Px4Flight, FiveAgentTeamHoldsEveryConstraintTwiceIdentically) {
+TEST(Px4Flight, FiveAgentTeamHoldsEveryConstraintTwiceIdenticallyBesideTheSetpointInterface) {
   const Flight a = launch("config/five_agent.yaml", {});
   ASSERT_EQ(a.status, 0) << tail(a.err);
   ASSERT_TRUE(a.j.contains("monitor")) << a.j.dump(2);
@@ -59,14 +61,26 @@ TEST(Px4Flight, FiveAgentTeamHoldsEveryConstraintTwiceIdentically) {
   const Flight b = launch("config/five_agent.yaml", {});
   ASSERT_EQ(b.status, 0) << tail(b.err);
   EXPECT_EQ(flight_figures(a.j).dump(), flight_figures(b.j).dump());
-  // Beside the motors interface's recorded figures (tests/e2e/recorded).
+  // Beside the setpoint interface's figures (the same autopilot) and the
+  // motors interface's recorded ones (tests/e2e/recorded).
+  std::vector<std::string> argv{bin("continuum-launch"), source("config/five_agent.yaml"), "--json",
+                                "--set", "vehicle.interface=setpoint"};
+  const auto sr = run(argv, 300);
+  ASSERT_EQ(sr.status, 0) << tail(sr.err);
+  const json setpoint = json::parse(sr.out);
   std::ifstream in(source("tests/e2e/recorded/five_agent.json"));
   const json motors = json::parse(in);
   for (int id = 1; id <= 5; ++id) {
     const std::string key = "agent." + std::to_string(id) + ".global_deviation";
     const json& g = a.j["agents"][std::to_string(id)]["global_deviation"];
-    std::printf("agent %d global deviation: px4 mean %.4f max %.4f m, motors mean %.4f m\n", id,
-                g["mean"].get<double>(), g["max"].get<double>(), motors[key][0].get<double>());
+    const json& s = setpoint["agents"][std::to_string(id)]["global_deviation"];
+    std::printf(
+        "agent %d global deviation mean / max: px4 %.4f / %.4f m, setpoint %.4f / %.4f m, motors "
+        "%.4f m\n",
+        id, g["mean"].get<double>(), g["max"].get<double>(), s["mean"].get<double>(),
+        s["max"].get<double>(), motors[key][0].get<double>());
+    // float32 and a later arming are all that differ from the setpoint interface.
+    EXPECT_NEAR(g["mean"].get<double>(), s["mean"].get<double>(), 0.005) << "agent " << id;
     EXPECT_LT(g["mean"].get<double>(), motors[key][0].get<double>() + 0.03) << "agent " << id;
   }
 }
