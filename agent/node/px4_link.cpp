@@ -9,6 +9,7 @@
 #include "continuum/dds/px4_types.hpp"
 #include "continuum/node/convert_roles.hpp"
 #include "continuum/node/px4_messages.hpp"
+#include "continuum/schedule.hpp"
 
 namespace continuum::agent {
 
@@ -27,6 +28,7 @@ class Px4LinkOf final : public Px4Link {
   Px4LinkOf(dds::Participant& p, int id, const TeamConfig& cfg, TimeMode mode, OnFrame on_frame)
       : id_(id),
         rate_hz_(cfg.sim.control_rate_hz),
+        state_rate_hz_(cfg.sim.mocap.rate_hz),
         system_id_(cfg.px4_vehicle(id).system_id()),
         realtime_(mode == TimeMode::kRealtime),
         offboard_(cfg.vehicle.px4),
@@ -120,7 +122,11 @@ class Px4LinkOf final : public Px4Link {
       // The loss rule runs on the wall clock in real time only (check()).
       offboard_.on_odometry(wall_now_s());
     }
-    const std::uint64_t tick = vp::tick_of_stamp(o.timestamp_us, rate_hz_);
+    // A simulated PX4 stamps its odometry on state ticks; a real one at its
+    // own rate: the team steps on the state tick a sample falls in (a
+    // repeated tick is answered again, FrameOrder).
+    const std::uint64_t tick =
+        last_state_tick(vp::tick_of_stamp(o.timestamp_us, rate_hz_), rate_hz_, state_rate_hz_);
     const double t_s = static_cast<double>(tick) / rate_hz_;
     dds::to_msg(tick, t_s, vp::from_px4(o), 0, frame_);
     on_frame_(frame_);
@@ -128,6 +134,7 @@ class Px4LinkOf final : public Px4Link {
 
   int id_;
   double rate_hz_;
+  double state_rate_hz_;
   int system_id_;
   bool realtime_;
   mutable std::mutex mutex_;
