@@ -1,12 +1,12 @@
 <?xml version="1.0" encoding="UTF-8" ?>
 <!-- The discovery server's own profile: continuum-launch with its discovery-server option
-     starts fast-discovery-server with -x and this file (the address and port
-     stay its -l and -p). SERVER discovery with server id 0's prefix (what
-     ROS_DISCOVERY_SERVER's first entry names), the clients' 3 s lease, and
-     4 MB socket buffers: with the system's 208 kB the server's socket dropped
-     4 041 datagrams while 100 clients started (ss -uanpm), which reliability
-     had to repeat; with these the same start dropped none and the team was
-     matched in 3.8-4.3 s instead of 4.9 s (docs/deploy.md). -->
+     (chosen for teams of more than 20 agents, docs/deploy.md) starts fast-discovery-server
+     with -x and this file (the address and port stay its -l and -p). SERVER discovery with
+     server id 0's prefix (what ROS_DISCOVERY_SERVER's first entry names), the 20 s lease its
+     clients announce too (dds::kServerClientMinLease_s: a client whose lease expires at the
+     server loses its endpoints there for good), and 4 MB socket buffers: with the system's
+     208 kB the server's socket dropped datagrams while 100 clients started, which reliability
+     had to repeat (docs/deploy.md). -->
 <dds>
   <profiles xmlns="http://www.eprosima.com/XMLSchemas/fastRTPS_Profiles">
     <transport_descriptors>
@@ -27,7 +27,7 @@
         <builtin>
           <discovery_config>
             <discoveryProtocol>SERVER</discoveryProtocol>
-            <leaseDuration><sec>3</sec></leaseDuration>
+            <leaseDuration><sec>20</sec></leaseDuration>
             <leaseAnnouncement><sec>1</sec></leaseAnnouncement>
           </discovery_config>
         </builtin>

@@ -132,9 +132,20 @@ Participant::Participant(int domain_id, const std::string& name, const std::stri
     if (const std::string err = check_identity(files, domain_id, {}); !err.empty())
       throw DdsError("DDS Security: " + err);
     add_security(qos, files);
+  }
+  {
+    // A participant with the default (SIMPLE) discovery becomes a client of
+    // the servers ROS_DISCOVERY_SERVER lists; one whose profile says CLIENT is one.
+    const auto& disc = qos.wire_protocol().builtin.discovery_config;
+    const char* servers = std::getenv("ROS_DISCOVERY_SERVER");
+    const bool client =
+        disc.discoveryProtocol == eprosima::fastrtps::rtps::DiscoveryProtocol_t::CLIENT ||
+        (disc.discoveryProtocol == eprosima::fastrtps::rtps::DiscoveryProtocol_t::SIMPLE &&
+         servers != nullptr && *servers != '\0');
     auto& lease = qos.wire_protocol().builtin.discovery_config.leaseDuration;
     const double profile_s = static_cast<double>(lease.to_ns()) * 1e-9;
-    if (const double s = participant_lease_s(profile_s, true); s > profile_s) lease = duration(s);
+    if (const double s = participant_lease_s(profile_s, secured_, client); s > profile_s)
+      lease = duration(s);
   }
   if (secured_ || trace_enabled()) listener_ = std::make_unique<Listener>(secured_);
   if (trace_enabled()) {

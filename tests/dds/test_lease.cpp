@@ -1,4 +1,5 @@
-// The participant lease a secured participant announces (lease.hpp).
+// The participant lease a secured participant and a discovery server's client
+// announce (lease.hpp).
 #include <gtest/gtest.h>
 
 #include "continuum/dds/lease.hpp"
@@ -17,4 +18,12 @@ TEST(ParticipantLease, SecuredAnnouncesAtLeastTheSecuredMinimum) {
   EXPECT_EQ(cdds::kSecuredMinLease_s, 20.0);
   EXPECT_EQ(cdds::participant_lease_s(20.0, true), 20.0);
   EXPECT_EQ(cdds::participant_lease_s(45.0, true), 45.0);
+}
+
+TEST(ParticipantLease, AClientOfADiscoveryServerAnnouncesAtLeastTheClientMinimum) {
+  EXPECT_EQ(cdds::kServerClientMinLease_s, 20.0);
+  EXPECT_EQ(cdds::participant_lease_s(3.0, false, true), cdds::kServerClientMinLease_s);
+  EXPECT_EQ(cdds::participant_lease_s(3.0, true, true), 20.0);
+  EXPECT_EQ(cdds::participant_lease_s(30.0, false, true), 30.0);
+  EXPECT_EQ(cdds::participant_lease_s(3.0, false, false), 3.0);
 }

@@ -3,6 +3,9 @@
 continuum_test(test_launch_process SOURCES test_process.cpp LIBS continuum_launchlib LABELS unit)
 # The startup progress rule with fabricated states and times.
 continuum_test(test_launch_startup SOURCES test_startup.cpp LIBS continuum_launchlib LABELS unit)
+# The launcher's choice of discovery from the team's size and the command line.
+continuum_test(test_launch_discovery SOURCES test_discovery_choice.cpp LIBS continuum_launchlib
+  LABELS unit)
 # The mission wait, the run's waits, the landing timeout and the output paths.
 continuum_test(test_launch_rules SOURCES test_launch_rules.cpp LIBS continuum_launchlib LABELS unit)
 # The launcher binary with tests/tools/fake_team.sh standing in for the team:

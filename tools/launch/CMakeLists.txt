@@ -1,7 +1,7 @@
 # continuum-launch: the team launcher. Process management and every rule of
 # the launcher (startup, mission wait, exit status) live in a DDS-free library
 # so that tests can drive them with plain shell children and fabricated times.
-add_library(continuum_launchlib process.cpp launcher.cpp startup.cpp mission.cpp)
+add_library(continuum_launchlib process.cpp launcher.cpp startup.cpp mission.cpp discovery.cpp)
 target_include_directories(continuum_launchlib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 # Header-only use of the identity names (continuum/dds/grants.hpp); no Fast DDS.
 target_include_directories(continuum_launchlib PRIVATE ${PROJECT_SOURCE_DIR}/dds/include)

@@ -74,6 +74,13 @@ LaunchEnd launch_team(Options opt, TeamConfig cfg, SignalWatch& signals,
   if (!opt.emit_compose.empty())
     if (const std::string err = prepare_output_paths(opt); !err.empty()) return refused({err});
   if (auto r = secure_options(opt, cfg, run_pki)) return refused(*r);
+  // After secure_options(), which knows whether the team is secured. A compose
+  // file's image has the server (docker/Dockerfile installs fastdds-tools).
+  const DiscoveryChoice discovery = choose_discovery(
+      {cfg.agents.size(), opt.discovery, opt.secure,
+       !opt.emit_compose.empty() || !find_discovery_server().empty(), opt.mission_only});
+  opt.discovery_server = discovery.server;
+  if (!opt.mission_only) say("discovery: " + discovery.line());
   if (!opt.emit_compose.empty()) {
     if (auto r = emit_compose(opt, cfg)) return refused(*r);
     say("wrote " + opt.emit_compose + " (" + std::to_string(cfg.agents.size()) +
@@ -109,6 +116,7 @@ LaunchEnd launch_team(Options opt, TeamConfig cfg, SignalWatch& signals,
     LaunchEnd e;
     e.exit_status = launcher.run(lock->id(), bin_dir, profile, dep);
     e.result = launcher.result();
+    if (e.result) e.result->discovery = discovery.json(opt.discovery);
     return e;
   } catch (const std::exception& e) {
     return refused({e.what(), kExitFailure});

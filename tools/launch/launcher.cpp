@@ -90,9 +90,16 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
                  "run each process in its own network namespace PREFIX-sim, PREFIX-agent<ID>, "
                  "PREFIX-monitor (PREFIX-discovery) via `ip netns exec`, and this launcher in "
                  "PREFIX-launch; they must exist (root only; docs/deploy.md)");
-  app.add_flag("--discovery-server", o.discovery_server,
-               "start a Fast DDS discovery server (fast-discovery-server, as `fastdds discovery`) "
-               "on a free port and make every process its client instead of multicast discovery");
+  std::string discovery = "auto";
+  app.add_option("--discovery", discovery,
+                 "how the processes discover each other: server (a Fast DDS discovery server, "
+                 "fast-discovery-server, on a free port), multicast, or auto: the server for more "
+                 "than " +
+                     std::to_string(kServerDiscoveryAbove) +
+                     " agents unless secured (default auto; docs/deploy.md)")
+      ->check(CLI::IsMember({"auto", "multicast", "server"}));
+  bool discovery_server_flag = false;
+  app.add_flag("--discovery-server", discovery_server_flag, "the same as --discovery server");
   app.add_option("--emit-compose", o.emit_compose,
                  "write a docker-compose file for this team to FILE and exit (docs/deploy.md)");
   app.add_flag("--secure", o.secure,
@@ -128,6 +135,17 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
     exit_code = kExitBadInput;
     return std::nullopt;
   }
+  o.discovery = parse_discovery_request(discovery).value_or(DiscoveryRequest::kAuto);
+  if (discovery_server_flag) {
+    if (o.discovery == DiscoveryRequest::kMulticast) {
+      std::cerr << "continuum-launch: --discovery-server and --discovery multicast contradict "
+                   "each other\n";
+      exit_code = kExitBadInput;
+      return std::nullopt;
+    }
+    o.discovery = DiscoveryRequest::kServer;
+  }
+  o.discovery_server = o.discovery == DiscoveryRequest::kServer;
   if (o.mission_only && (!o.emit_compose.empty() || !o.netns.empty() || o.discovery_server)) {
     std::cerr << "continuum-launch: --mission-only starts nothing; it takes no --emit-compose, "
                  "--netns or --discovery-server\n";
@@ -699,6 +717,7 @@ nlohmann::json result_json(const RunResult& r) {
   j["outcome"] = r.outcome;
   j["exit_status"] = r.exit_status;
   j["startup"] = r.startup;
+  if (!r.discovery.is_null()) j["discovery"] = r.discovery;
   j["mission"] = {{"takeoff_time_s", r.takeoff_time_s},
                   {"mission_start_time_s", r.mission_start_time_s},
                   {"config_fingerprint", r.config_fingerprint}};

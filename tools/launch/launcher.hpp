@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "continuum/config.hpp"
+#include "discovery.hpp"
 #include "process.hpp"
 #include "startup.hpp"
 
@@ -49,7 +50,10 @@ struct Options {
   /// --netns PREFIX: every child runs in network namespace PREFIX-<role> (ip netns
   /// exec) and the launcher itself in PREFIX-launch (docs/deploy.md).
   std::string netns;
-  /// --discovery-server: a Fast DDS discovery server instead of multicast discovery.
+  /// --discovery (--discovery-server is `server`): what the command line asks for.
+  DiscoveryRequest discovery = DiscoveryRequest::kAuto;
+  /// A Fast DDS discovery server instead of multicast discovery: asked for, or
+  /// chosen by choose_discovery() before anything starts (launch_team()).
   bool discovery_server = false;
   /// --emit-compose FILE: write the team's docker-compose file and exit.
   std::string emit_compose;
@@ -251,9 +255,10 @@ struct RunResult {
   double takeoff_time_s = 0.0;
   double mission_start_time_s = 0.0;
   std::uint64_t config_fingerprint = 0;
-  nlohmann::json sim;      ///< null when the sim wrote no stats
-  nlohmann::json monitor;  ///< null when the monitor wrote no summary
-  nlohmann::json startup;  ///< StartupProgress::json(); null if the team was never waited for
+  nlohmann::json sim;        ///< null when the sim wrote no stats
+  nlohmann::json monitor;    ///< null when the monitor wrote no summary
+  nlohmann::json startup;    ///< StartupProgress::json(); null if the team was never waited for
+  nlohmann::json discovery;  ///< DiscoveryChoice::json(); null when not set
   std::vector<std::pair<std::string, std::string>> processes;  ///< name -> how it ended
   std::vector<std::pair<std::string, Usage>> usage;            ///< name -> what it used
 };

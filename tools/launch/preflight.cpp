@@ -22,13 +22,7 @@ namespace continuum::launch {
 
 namespace fs = std::filesystem;
 
-namespace {
-
-// Above this many agents multicast discovery costs more than the discovery
-// server, and the gap grows with the team (docs/launch.md, --discovery-server).
-constexpr std::size_t kLargeTeam = 20;
-
-}  // namespace
+namespace {}  // namespace
 
 Check check_foxglove(const Options& opt) {
   if (opt.foxglove.empty() || !opt.emit_compose.empty() || opt.mission_only) return std::nullopt;
@@ -135,10 +129,12 @@ Check check_identities(const Options& opt, const TeamConfig& cfg, int domain) {
 }
 
 std::string discovery_advice(const Options& opt, const TeamConfig& cfg) {
-  if (opt.discovery_server || opt.secure || cfg.agents.size() <= kLargeTeam) return {};
+  if (opt.discovery != DiscoveryRequest::kMulticast || opt.secure ||
+      cfg.agents.size() <= kServerDiscoveryAbove)
+    return {};
   return std::to_string(cfg.agents.size()) +
-         " agents: --discovery-server discovers and flies a team this large faster than "
-         "multicast discovery (docs/deploy.md, \"A hundred processes on one host\")";
+         " agents: the discovery server (--discovery auto or server) discovers and flies a team "
+         "this large faster than multicast discovery (docs/deploy.md, \"Discovery\")";
 }
 
 Check deployment(const Options& opt, const TeamConfig& cfg, Deployment& dep) {

@@ -42,7 +42,7 @@ Check use_dds_profile(const Options& opt, std::string& profile);
 /// --mission-only) in opt.pki is valid for `domain`, so that a bad file is a
 /// reason here, not a child that dies with Fast DDS's "initialization error".
 Check check_identities(const Options& opt, const TeamConfig& cfg, int domain);
-/// The advice to use --discovery-server for a team this large, or empty.
+/// The advice against --discovery multicast for a team this large, or empty.
 std::string discovery_advice(const Options& opt, const TeamConfig& cfg);
 /// --netns and --discovery-server: `dep` filled in (after the namespaces
 /// are checked, discovery_advice() is said on stderr), ROS_DISCOVERY_SERVER set,
