@@ -280,3 +280,19 @@ TEST(StartupWatch, ProgressLinesWhileSpawningFollowTheSameRateLimit) {
   ASSERT_TRUE(step.line);
   EXPECT_THAT(*step.line, HasSubstr("1/2 agents up"));
 }
+
+TEST(StopBatches, AHundredAgentsInTensInOrder) {
+  const auto b = cl::stop_batches(100, cl::kStopBatch);
+  ASSERT_EQ(b.size(), 10u);
+  EXPECT_EQ(b.front(), (std::pair<std::size_t, std::size_t>{0, 10}));
+  EXPECT_EQ(b.back(), (std::pair<std::size_t, std::size_t>{90, 100}));
+  for (std::size_t i = 1; i < b.size(); ++i) EXPECT_EQ(b[i].first, b[i - 1].second);
+}
+
+TEST(StopBatches, ARemainderIsTheLastBatchAndZeroMeansAllAtOnce) {
+  EXPECT_EQ(cl::stop_batches(5, 10), (std::vector<std::pair<std::size_t, std::size_t>>{{0, 5}}));
+  EXPECT_EQ(cl::stop_batches(23, 10),
+            (std::vector<std::pair<std::size_t, std::size_t>>{{0, 10}, {10, 20}, {20, 23}}));
+  EXPECT_EQ(cl::stop_batches(7, 0), (std::vector<std::pair<std::size_t, std::size_t>>{{0, 7}}));
+  EXPECT_TRUE(cl::stop_batches(0, 10).empty());
+}

@@ -174,4 +174,12 @@ nlohmann::json StartupWatch::json() const {
   return j;
 }
 
+std::vector<std::pair<std::size_t, std::size_t>> stop_batches(std::size_t n, std::size_t batch) {
+  std::vector<std::pair<std::size_t, std::size_t>> out;
+  const std::size_t step = batch == 0 ? n : batch;
+  for (std::size_t first = 0; first < n; first += step)
+    out.emplace_back(first, std::min(n, first + step));
+  return out;
+}
+
 }  // namespace continuum::launch

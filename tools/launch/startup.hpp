@@ -8,6 +8,7 @@
 #include <cstddef>
 #include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "mission.hpp"
@@ -189,5 +190,17 @@ class StartupWatch {
   StartupProgress progress_;
   StuckRestarts restarts_;
 };
+
+/// How many agents the launcher stops at once at the end of a flight. Fast
+/// DDS 2.9.1 aborts a participant now and then (PDP.cpp:1140, a remote
+/// participant's lease check running on a proxy being removed) when many of
+/// its remote participants leave at the same moment; a team stopped a few at
+/// a time, each batch gone before the next is told, leaves each survivor
+/// only a few proxies to remove at once.
+inline constexpr std::size_t kStopBatch = 10;
+
+/// The [first, last) index ranges, in order, of `n` processes stopped
+/// `batch` at a time (batch 0: all at once); none for n = 0.
+std::vector<std::pair<std::size_t, std::size_t>> stop_batches(std::size_t n, std::size_t batch);
 
 }  // namespace continuum::launch

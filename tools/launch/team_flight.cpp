@@ -170,7 +170,10 @@ int Launcher::tear_down(Run& r, const std::string& bin_dir) {
     stop(r.monitor, SIGTERM);  // a monitor still running writes the summary so far
     leave_dds();
     stop(r.sim, SIGTERM);
-    stop(r.agents, SIGTERM);
+    for (const auto& [first, last] : stop_batches(r.agents.size(), kStopBatch))
+      stop({r.agents.begin() + static_cast<std::ptrdiff_t>(first),
+            r.agents.begin() + static_cast<std::ptrdiff_t>(last)},
+           SIGTERM);
     // Last, so nobody loses discovery while stopping; SIGTERM would kill it
     // without its own shutdown (exit 143), SIGINT ends it with 0.
     stop(r.discovery, SIGINT);
