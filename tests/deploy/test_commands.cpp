@@ -99,3 +99,25 @@ TEST(DeployCommands, MonitorLiveRowsGoToALiveMonitorOnly) {
   EXPECT_EQ(std::find(quiet.back().argv.begin(), quiet.back().argv.end(), "--live-rows"),
             quiet.back().argv.end());
 }
+
+TEST(DeployCommands, NetnsHostsGroupTheAgentsInConfigOrder) {
+  cl::Options opt;
+  opt.config = "team.yaml";
+  opt.netns = "fleet";
+  opt.netns_hosts = 2;
+  cl::Deployment dep;
+  dep.ip_exe = "/usr/sbin/ip";
+  const auto cmds = cl::team_commands(opt, five(), "/bin", 9, "/p.xml", kFiles, false, dep);
+  ASSERT_EQ(cmds.size(), 7u);
+  const std::vector<std::string> ns{"fleet-sim",   "fleet-host1", "fleet-host1",  "fleet-host1",
+                                    "fleet-host2", "fleet-host2", "fleet-monitor"};
+  for (std::size_t i = 0; i < cmds.size(); ++i) EXPECT_EQ(cmds[i].argv.at(3), ns[i]) << i;
+  EXPECT_EQ(cl::netns_roles(opt, five()),
+            (std::vector<std::string>{"launch", "sim", "monitor", "host1", "host2"}));
+  // 100 agents on 4 hosts: 25 each; more hosts than agents: one each.
+  for (std::size_t i = 0; i < 100; ++i)
+    EXPECT_EQ(cl::agent_netns_role(static_cast<int>(i) + 1, i, 100, 4),
+              "host" + std::to_string(i / 25 + 1));
+  EXPECT_EQ(cl::agent_netns_role(3, 2, 3, 8), "host3");
+  EXPECT_EQ(cl::agent_netns_role(7, 2, 3, 0), "agent7");
+}

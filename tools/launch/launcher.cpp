@@ -100,6 +100,10 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
       ->check(CLI::IsMember({"auto", "multicast", "server"}));
   bool discovery_server_flag = false;
   app.add_flag("--discovery-server", discovery_server_flag, "the same as --discovery server");
+  app.add_option("--netns-hosts", o.netns_hosts,
+                 "with --netns: the agents share K namespaces PREFIX-host1..PREFIX-hostK (as K "
+                 "hosts would, in config order) instead of one each")
+      ->check(CLI::Range(1, 100000));
   app.add_option("--emit-compose", o.emit_compose,
                  "write a docker-compose file for this team to FILE and exit (docs/deploy.md)");
   app.add_flag("--secure", o.secure,
@@ -146,6 +150,11 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
     o.discovery = DiscoveryRequest::kServer;
   }
   o.discovery_server = o.discovery == DiscoveryRequest::kServer;
+  if (o.netns_hosts > 0 && o.netns.empty()) {
+    std::cerr << "continuum-launch: --netns-hosts needs --netns\n";
+    exit_code = kExitBadInput;
+    return std::nullopt;
+  }
   if (o.mission_only && (!o.emit_compose.empty() || !o.netns.empty() || o.discovery_server)) {
     std::cerr << "continuum-launch: --mission-only starts nothing; it takes no --emit-compose, "
                  "--netns or --discovery-server\n";
@@ -295,9 +304,19 @@ std::string find_executable(const std::string& name, const std::string& dir) {
   return {};
 }
 
+std::string agent_netns_role(int id, std::size_t index, std::size_t agents, int hosts) {
+  if (hosts <= 0 || agents == 0) return "agent" + std::to_string(id);
+  const std::size_t k = std::min(static_cast<std::size_t>(hosts), agents);
+  return "host" + std::to_string(index * k / agents + 1);
+}
+
 std::vector<std::string> netns_roles(const Options& opt, const TeamConfig& cfg) {
   std::vector<std::string> r{"launch", "sim", "monitor"};
-  for (const auto& a : cfg.agents) r.push_back("agent" + std::to_string(a.id));
+  for (std::size_t i = 0; i < cfg.agents.size(); ++i) {
+    const std::string role =
+        agent_netns_role(cfg.agents[i].id, i, cfg.agents.size(), opt.netns_hosts);
+    if (std::find(r.begin(), r.end(), role) == r.end()) r.push_back(role);
+  }
   if (opt.discovery_server) r.push_back("discovery");
   return r;
 }
@@ -457,9 +476,15 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
         c.argv.insert(c.argv.end(), {"--security", (fs::path(dep.pki) / id).string()});
 
   if (!opt.netns.empty()) {
+    std::size_t agent_index = 0;
     for (auto& c : out) {
       std::string role = c.name;
       role.erase(std::remove(role.begin(), role.end(), ' '), role.end());  // "agent 3" -> agent3
+      if (c.name.rfind("agent ", 0) == 0 && agent_index < cfg.agents.size()) {
+        role = agent_netns_role(cfg.agents[agent_index].id, agent_index, cfg.agents.size(),
+                                opt.netns_hosts);
+        ++agent_index;
+      }
       // ip execs the program (no fork), so the pid, the signals and PDEATHSIG
       // are the program's own.
       std::vector<std::string> wrapped{dep.ip_exe, "netns", "exec", netns_name(opt.netns, role)};

@@ -50,6 +50,9 @@ struct Options {
   /// --netns PREFIX: every child runs in network namespace PREFIX-<role> (ip netns
   /// exec) and the launcher itself in PREFIX-launch (docs/deploy.md).
   std::string netns;
+  /// --netns-hosts K (with --netns): the agents share K namespaces
+  /// PREFIX-host1..PREFIX-hostK, as K hosts would, in config order (0: one each).
+  int netns_hosts = 0;
   /// --discovery (--discovery-server is `server`): what the command line asks for.
   DiscoveryRequest discovery = DiscoveryRequest::kAuto;
   /// A Fast DDS discovery server instead of multicast discovery: asked for, or
@@ -151,9 +154,14 @@ struct Deployment {
 /// "agent 3", "monitor"; empty for one without, the discovery server).
 std::string identity_of(const std::string& process_name);
 
-/// The role names of the network namespaces (PREFIX-<role>): sim, agent<ID>,
-/// monitor, discovery (with --discovery-server) and launch (this program).
+/// The role names of the network namespaces (PREFIX-<role>): sim, agent<ID>
+/// (with --netns-hosts, host1..hostK), monitor, discovery (with the discovery
+/// server) and launch (this program).
 std::vector<std::string> netns_roles(const Options& opt, const TeamConfig& cfg);
+/// The namespace role of the agent `id`, the `index`-th of `agents` in config
+/// order: agent<ID>, or with `hosts` > 0 host<1 + index * K / agents>, K =
+/// min(hosts, agents): contiguous groups of nearly equal size.
+std::string agent_netns_role(int id, std::size_t index, std::size_t agents, int hosts);
 std::string netns_name(const std::string& prefix, const std::string& role);
 /// /run/netns/NAME, where `ip netns add` binds a namespace.
 std::string netns_path(const std::string& name);
