@@ -28,3 +28,12 @@ foreach(t continuum-launch continuum-sim continuum-agent continuum-monitor)
     add_dependencies(test_deploy_discovery ${t})
   endif()
 endforeach()
+# Issue 26: 100 agents on four namespace "hosts" with no discovery flag (root only).
+continuum_test(test_deploy_scale_netns SOURCES test_scale_netns.cpp netns.cpp ../e2e/run.cpp
+  LIBS continuum_launchlib nlohmann_json::nlohmann_json LABELS scale SERIAL)
+foreach(t continuum-launch continuum-sim continuum-agent continuum-monitor continuum-netns
+          continuum-team)
+  if(TARGET ${t})
+    add_dependencies(test_deploy_scale_netns ${t})
+  endif()
+endforeach()

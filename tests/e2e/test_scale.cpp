@@ -1,8 +1,9 @@
-// Issue 13's scale test: a generated 100-agent team, every agent its own
-// process, flies a short plan in lockstep through the setpoint interface and
-// the discovery server (what docs/deploy.md advises for large teams). Every
-// agent must match, every constraint hold, every process exit 0, and nothing
-// of the run may be left running.
+// Issue 26's scale test: a generated 100-agent team with local followers
+// (hex layout), every agent its own process, launched as a new user would,
+// with no discovery flag: the launcher must choose the discovery server
+// itself, every agent match, the team fly a short plan in lockstep through
+// the setpoint interface and hold every constraint, every process exit 0, and
+// nothing of the run be left running.
 #include <gtest/gtest.h>
 
 #include <dirent.h>
@@ -45,22 +46,24 @@ std::vector<std::string> processes_with(const std::string& needle) {
 
 }  // namespace
 
-TEST(Scale, HundredAgentsInSetpointModeThroughTheDiscoveryServerHoldEveryConstraint) {
+TEST(Scale, HundredLocalFollowersWithNoDiscoveryFlagHoldEveryConstraint) {
   const auto dir = std::filesystem::temp_directory_path() /
                    ("continuum-e2e-scale-" + std::to_string(::getpid()));
   std::filesystem::create_directories(dir);
   const std::string team = (dir / "team100.yaml").string();
-  const auto g = run({bin("continuum-team"), "generate", "--agents", "100", "--follower-mode",
-                      "global", "--spacing", "2", "-o", team});
+  const auto g = run({bin("continuum-team"), "generate", "--agents", "100", "--dimension", "2",
+                      "--layout", "hex", "--follower-mode", "local", "-o", team});
   ASSERT_EQ(g.status, 0) << g.err;
-  // A short plan: a 10 % contraction in 4 s (the generated plan's vertices
-  // would move faster than the team's delta allows in so short a segment).
+  // A short plan: the generated plan's first contraction (to its lambda_min
+  // limit) in 2 s and a short hold. A wall-clock liveliness lease of 0.5 s
+  // expires for live teammates when a hundred processes share two loaded
+  // cores; lockstep figures do not depend on it.
   const auto f =
-      run({bin("continuum-launch"), team, "--json", "--no-monitor-live", "--discovery-server",
-           "--timeout", "500", "--set", "vehicle.interface=setpoint", "--set",
-           "plan.waypoints=[{scale: 1.0}, {scale: 0.9, hold: 1.0}]", "--set",
-           "plan.segment_duration=4"},
-          600);
+      run({bin("continuum-launch"), team, "--json", "--no-monitor-live", "--timeout", "400",
+           "--set", "vehicle.interface=setpoint", "--set", "faults.liveliness_lease=5", "--set",
+           "plan.waypoints=[{scale: 1.0}, {scale: 0.996, hold: 0.5}]", "--set",
+           "plan.segment_duration=2"},
+          500);
   std::filesystem::remove_all(dir);
   // The launcher's own lines say who was missing; the discovery server's
   // errors at teardown would fill any tail of the whole stderr.
@@ -74,13 +77,18 @@ TEST(Scale, HundredAgentsInSetpointModeThroughTheDiscoveryServerHoldEveryConstra
     if (tail.size() > 6000) tail = tail.substr(tail.size() - 6000);
   }
   EXPECT_EQ(f.status, 0) << tail;
+  EXPECT_NE(f.err.find("continuum-launch: discovery: discovery server (100 agents, more than 20)"),
+            std::string::npos)
+      << tail;
   const json j = json::parse(f.out, nullptr, false);
   ASSERT_TRUE(j.is_object() && j.contains("monitor") && j.contains("startup")) << f.out << tail;
+  EXPECT_EQ(j["discovery"]["mode"], "server");
+  EXPECT_EQ(j["discovery"]["requested"], "auto");
 
   EXPECT_EQ(j["outcome"], "flight_ended");
   ASSERT_TRUE(j["startup"]["all_matched_s"].is_number()) << j["startup"].dump(2);
   std::printf("100 agents: every agent matched after %.2f s, %.3fx real time\n",
-              j["startup"]["all_matched_s"].get<double>(), j.value("real_time_factor", 0.0));
+              j["startup"]["all_matched_s"].get<double>(), j["sim"].value("real_time_factor", 0.0));
   const json& mon = j["monitor"];
   EXPECT_TRUE(mon["held"].get<bool>()) << mon["reason"];
   for (const char* c : {"containment", "collision", "local_deviation", "global_deviation"})
