@@ -76,6 +76,7 @@ TEST(ScaleNetns, HundredLocalFollowersOnFourHostsWithNoDiscoveryFlagHold) {
   EXPECT_EQ(j["discovery"]["mode"], "server");
   EXPECT_EQ(j["outcome"], "flight_ended");
   ASSERT_TRUE(j["startup"]["all_matched_s"].is_number()) << j["startup"].dump(2);
+  ASSERT_TRUE(j["monitor"].is_object() && j["sim"].is_object()) << tail;
   std::printf("%d agents on %d hosts: every agent matched after %.2f s, %.3fx real time\n", kAgents,
               kHosts, j["startup"]["all_matched_s"].get<double>(),
               j["sim"].value("real_time_factor", 0.0));

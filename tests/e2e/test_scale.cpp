@@ -87,6 +87,7 @@ TEST(Scale, HundredLocalFollowersWithNoDiscoveryFlagHoldEveryConstraint) {
 
   EXPECT_EQ(j["outcome"], "flight_ended");
   ASSERT_TRUE(j["startup"]["all_matched_s"].is_number()) << j["startup"].dump(2);
+  ASSERT_TRUE(j["monitor"].is_object() && j["sim"].is_object()) << tail;
   std::printf("100 agents: every agent matched after %.2f s, %.3fx real time\n",
               j["startup"]["all_matched_s"].get<double>(), j["sim"].value("real_time_factor", 0.0));
   const json& mon = j["monitor"];
