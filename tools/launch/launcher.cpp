@@ -90,9 +90,20 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
                  "run each process in its own network namespace PREFIX-sim, PREFIX-agent<ID>, "
                  "PREFIX-monitor (PREFIX-discovery) via `ip netns exec`, and this launcher in "
                  "PREFIX-launch; they must exist (root only; docs/deploy.md)");
-  app.add_flag("--discovery-server", o.discovery_server,
-               "start a Fast DDS discovery server (fast-discovery-server, as `fastdds discovery`) "
-               "on a free port and make every process its client instead of multicast discovery");
+  std::string discovery = "auto";
+  app.add_option("--discovery", discovery,
+                 "how the processes discover each other: server (a Fast DDS discovery server, "
+                 "fast-discovery-server, on a free port), multicast, or auto: the server for more "
+                 "than " +
+                     std::to_string(kServerDiscoveryAbove) +
+                     " agents unless secured (default auto; docs/deploy.md)")
+      ->check(CLI::IsMember({"auto", "multicast", "server"}));
+  bool discovery_server_flag = false;
+  app.add_flag("--discovery-server", discovery_server_flag, "the same as --discovery server");
+  app.add_option("--netns-hosts", o.netns_hosts,
+                 "with --netns: the agents share K namespaces PREFIX-host1..PREFIX-hostK (as K "
+                 "hosts would, in config order) instead of one each")
+      ->check(CLI::Range(1, 100000));
   app.add_option("--emit-compose", o.emit_compose,
                  "write a docker-compose file for this team to FILE and exit (docs/deploy.md)");
   app.add_flag("--secure", o.secure,
@@ -125,6 +136,22 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
       (o.netns.find('/') != std::string::npos || o.netns.front() == '.' || o.netns.size() > 200)) {
     std::cerr << "continuum-launch: --netns " << o.netns
               << ": expected a namespace name prefix (no '/', not starting with '.')\n";
+    exit_code = kExitBadInput;
+    return std::nullopt;
+  }
+  o.discovery = parse_discovery_request(discovery).value_or(DiscoveryRequest::kAuto);
+  if (discovery_server_flag) {
+    if (o.discovery == DiscoveryRequest::kMulticast) {
+      std::cerr << "continuum-launch: --discovery-server and --discovery multicast contradict "
+                   "each other\n";
+      exit_code = kExitBadInput;
+      return std::nullopt;
+    }
+    o.discovery = DiscoveryRequest::kServer;
+  }
+  o.discovery_server = o.discovery == DiscoveryRequest::kServer;
+  if (o.netns_hosts > 0 && o.netns.empty()) {
+    std::cerr << "continuum-launch: --netns-hosts needs --netns\n";
     exit_code = kExitBadInput;
     return std::nullopt;
   }
@@ -277,9 +304,19 @@ std::string find_executable(const std::string& name, const std::string& dir) {
   return {};
 }
 
+std::string agent_netns_role(int id, std::size_t index, std::size_t agents, int hosts) {
+  if (hosts <= 0 || agents == 0) return "agent" + std::to_string(id);
+  const std::size_t k = std::min(static_cast<std::size_t>(hosts), agents);
+  return "host" + std::to_string(index * k / agents + 1);
+}
+
 std::vector<std::string> netns_roles(const Options& opt, const TeamConfig& cfg) {
   std::vector<std::string> r{"launch", "sim", "monitor"};
-  for (const auto& a : cfg.agents) r.push_back("agent" + std::to_string(a.id));
+  for (std::size_t i = 0; i < cfg.agents.size(); ++i) {
+    const std::string role =
+        agent_netns_role(cfg.agents[i].id, i, cfg.agents.size(), opt.netns_hosts);
+    if (std::find(r.begin(), r.end(), role) == r.end()) r.push_back(role);
+  }
   if (opt.discovery_server) r.push_back("discovery");
   return r;
 }
@@ -439,9 +476,15 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
         c.argv.insert(c.argv.end(), {"--security", (fs::path(dep.pki) / id).string()});
 
   if (!opt.netns.empty()) {
+    std::size_t agent_index = 0;
     for (auto& c : out) {
       std::string role = c.name;
       role.erase(std::remove(role.begin(), role.end(), ' '), role.end());  // "agent 3" -> agent3
+      if (c.name.rfind("agent ", 0) == 0 && agent_index < cfg.agents.size()) {
+        role = agent_netns_role(cfg.agents[agent_index].id, agent_index, cfg.agents.size(),
+                                opt.netns_hosts);
+        ++agent_index;
+      }
       // ip execs the program (no fork), so the pid, the signals and PDEATHSIG
       // are the program's own.
       std::vector<std::string> wrapped{dep.ip_exe, "netns", "exec", netns_name(opt.netns, role)};
@@ -699,6 +742,7 @@ nlohmann::json result_json(const RunResult& r) {
   j["outcome"] = r.outcome;
   j["exit_status"] = r.exit_status;
   j["startup"] = r.startup;
+  if (!r.discovery.is_null()) j["discovery"] = r.discovery;
   j["mission"] = {{"takeoff_time_s", r.takeoff_time_s},
                   {"mission_start_time_s", r.mission_start_time_s},
                   {"config_fingerprint", r.config_fingerprint}};
