@@ -4,9 +4,9 @@
 #include <chrono>
 #include <cstdio>
 
-#include "continuum/node/convert_roles.hpp"
 #include "continuum/dds/deadlines.hpp"
 #include "continuum/dds/topics.hpp"
+#include "continuum/node/convert_roles.hpp"
 
 namespace continuum::agent {
 
@@ -26,7 +26,8 @@ AgentNode::AgentNode(dds::Participant& participant, int id, const TeamConfig& cf
       stack_(id, cfg),
       sup_(id, cfg, opt.time_mode, opt.neighbor_wait_s, opt.sim_silence_s),
       participant_(participant),
-      sensor_gate_(cfg.faults.samples) {
+      sensor_gate_(cfg.faults.samples),
+      link_cut_at_s_(opt.link_cut_at_s) {
   const double lease_s = cfg.faults.liveliness_lease_s;
   // Every periodic stream carries a DEADLINE (wall clock) sized to its rate,
   // the same on both ends so that they match (docs/topics.md); the 400 Hz
@@ -235,7 +236,7 @@ void AgentNode::publish_state(std::uint64_t tick) {
     state_msg_.guard_breaches(sup_.guard_breaches());
     state_msg_.guard_tripped(sup_.guard_tripped());
   }
-  state_->write(state_msg_);
+  if (state_msg_.stamp_s() < link_cut_at_s_) state_->write(state_msg_);
 }
 
 void AgentNode::handle(const Frame& f) {

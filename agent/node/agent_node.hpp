@@ -22,6 +22,7 @@
 #include <atomic>
 #include <condition_variable>
 #include <deque>
+#include <limits>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -46,6 +47,10 @@ struct AgentNodeOptions {
   /// Wall time to wait for them before flying on what is there.
   double neighbor_wait_s = kNeighborWait_s;
   double sim_silence_s = 0.0;  ///< 0: never; else exit when no sensor frame came for this long
+  /// An injected link-cut (continuum-launch --fault link-cut@T:ID): no state
+  /// stamped T (simulated s) or later is written, so the fault falls on the
+  /// same state tick in every lockstep run.
+  double link_cut_at_s = std::numeric_limits<double>::infinity();
 };
 
 class AgentNode {
@@ -138,6 +143,7 @@ class AgentNode {
   msg::AgentState state_msg_;
 
   SensorGate sensor_gate_;  ///< step thread (step_mutex_)
+  double link_cut_at_s_;    ///< AgentNodeOptions::link_cut_at_s
   ImuSample last_imu_{};
 };
 

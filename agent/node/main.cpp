@@ -108,6 +108,10 @@ void add_options(CLI::App& app, Cli& c) {
   app.add_option("--stats-file", c.stats_file,
                  "write this agent's statistics (JSON: samples rejected per reason, neighbour "
                  "waits, DDS deadlines missed, mocap gaps, final mode) here at exit");
+  app.add_option("--link-cut-at", c.opt.link_cut_at_s,
+                 "write no state stamped at this simulated time (s) or later: an injected "
+                 "link-cut (continuum-launch --fault link-cut@T:ID)")
+      ->check(CLI::NonNegativeNumber);
   app.add_option("--exit-after-silence", c.opt.sim_silence_s,
                  "exit when no sensor frame arrived for this long (s); 0: never")
       ->check(CLI::NonNegativeNumber);

@@ -57,6 +57,12 @@ bool AgentsHealth::others_heard(std::size_t i, double now_s) const {
   return false;
 }
 
+bool AgentsHealth::exited(std::size_t i) {
+  if (v_[i].lost || v_[i].done) return false;
+  v_[i].lost = true;
+  return true;
+}
+
 std::vector<AgentsHealth::Lost> AgentsHealth::check(double now_s) {
   std::vector<Lost> out;
   for (std::size_t i = 0; i < v_.size(); ++i) {

@@ -40,7 +40,9 @@ Grant agent_grant(const TeamConfig& cfg, int id) {
 }
 
 Grant sim_grant(const TeamConfig& cfg) {
-  Grant g{kSimIdentity, {topics::ground_truth(), topics::sim_alive()}, {topics::mission()}};
+  Grant g{kSimIdentity,
+          {topics::ground_truth(), topics::sim_alive(), topics::fault_notice()},
+          {topics::mission(), topics::launch_evidence()}};
   const bool setpoint = cfg.vehicle.interface == VehicleInterface::kSetpoint;
   for (const AgentSpec& a : cfg.agents) {
     g.publish.push_back(setpoint ? topics::odometry(a.id) : topics::sensors(a.id));
@@ -60,7 +62,8 @@ Grant monitor_grant(const TeamConfig& cfg) {
 }
 
 Grant operator_grant(const TeamConfig& cfg) {
-  Grant g{kOperatorIdentity, {topics::mission()}, {}};
+  Grant g{
+      kOperatorIdentity, {topics::mission(), topics::launch_evidence()}, {topics::fault_notice()}};
   for (const AgentSpec& a : cfg.agents) g.subscribe.push_back(topics::state(a.id));
   return tidied(std::move(g));
 }

@@ -41,6 +41,12 @@ nlohmann::json stats_json(const continuum::sim::SimStats& s, const continuum::Te
   j["command_timeouts"] = nlohmann::json::object();
   for (const auto& [id, n] : s.command_timeouts) j["command_timeouts"][std::to_string(id)] = n;
   j["flight_done"] = s.flight_done;
+  if (!s.faults.empty()) {
+    j["faults"] = nlohmann::json::array();
+    for (const auto& f : s.faults)
+      j["faults"].push_back({{"fault", f.spec}, {"tick", f.tick}, {"time_s", f.time_s}});
+  }
+  if (s.fault_hold_timed_out) j["fault_hold_timed_out"] = true;
   if (!s.roundtrip_us.empty()) {
     auto q = s.roundtrip_us;
     std::sort(q.begin(), q.end());
@@ -72,12 +78,32 @@ int main(int argc, char** argv) {
                  "ground-truth readers (e.g. the monitor) to wait for before the first tick, "
                  "so none misses the start (default: 0)")
       ->check(CLI::NonNegativeNumber);
+  std::vector<std::string> fault_specs;
+  app.add_option("--fault", fault_specs,
+                 "inject KIND@T[:AGENT] at simulated time T (repeatable; continuum-launch "
+                 "--fault acts on it, docs/reliability.md)")
+      ->allow_extra_args(false);
+  app.add_flag("--launcher-evidence", opt.launcher_evidence,
+               "the launcher started every agent and reports their ends: in lockstep no "
+               "wall-clock rule takes an agent for lost");
   app.add_option("--stats-file", stats_file, "write the run's statistics (JSON) here at exit");
   app.add_flag("--json", json, "print the run's statistics as JSON on stdout at exit");
   auto pre = continuum::node::start(app, argc, argv, "continuum-sim", common,
                                     [](const auto&) { return continuum::dds::kSimIdentity; });
   if (!pre.config) return pre.exit_status;
   const continuum::TeamConfig& cfg = *pre.config;
+  try {
+    for (const auto& f : fault_specs) opt.faults.push_back(continuum::parse_fault(f));
+  } catch (const continuum::FaultSpecError& e) {
+    std::fprintf(stderr, "continuum-sim: %s\n", e.what());
+    return 2;
+  }
+  std::vector<int> agent_ids;
+  for (const auto& a : cfg.agents) agent_ids.push_back(a.id);
+  if (const std::string bad = continuum::check_faults(opt.faults, agent_ids); !bad.empty()) {
+    std::fprintf(stderr, "continuum-sim: %s\n", bad.c_str());
+    return 2;
+  }
   opt.domain_id = common.domain;
   opt.security_dir = common.security;
   std::signal(SIGINT, on_signal);
@@ -108,6 +134,7 @@ int main(int argc, char** argv) {
                  opt.max_sim_time_s);
     return 1;
   }
+  if (!ok && s.fault_hold_timed_out) return 1;
   if (!ok) {
     std::string ids;
     for (int id : s.unresponsive) ids += " " + std::to_string(id);

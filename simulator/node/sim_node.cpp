@@ -62,10 +62,12 @@ SimNode::SimNode(const TeamConfig& cfg, const SimNodeOptions& opt)
         have_mission_.store(true);
         cv_.notify_all();
       });
+  make_fault_link();
 }
 
 SimNode::~SimNode() {
   // Readers call back into this object: delete them before anything else goes.
+  faults_.reset();
   mission_.reset();
   links_.reset();
   for (auto& v : vehicles_) v.alive.reset();
@@ -111,7 +113,9 @@ void SimNode::on_command_deadline(std::size_t index) {
 void SimNode::say_lost(const std::vector<AgentsHealth::Lost>& lost) const {
   for (const AgentsHealth::Lost& l : lost)
     std::fprintf(stderr, "continuum-sim: agent %d %s, silent for %.3f s\n", vehicles_[l.index].id,
-                 l.reason == AgentsHealth::Loss::kLiveliness ? "lost its liveliness" : "hung",
+                 l.reason == AgentsHealth::Loss::kLiveliness ? "lost its liveliness"
+                 : l.reason == AgentsHealth::Loss::kExited   ? "ended (the launcher saw it)"
+                                                             : "hung",
                  l.silent_s);
 }
 
@@ -206,6 +210,10 @@ bool SimNode::run(const std::atomic<bool>& stop) {
   while (!stop.load()) {
     const std::uint64_t k = world_.tick();
     if (opt_.max_sim_time_s > 0 && world_.time_s() >= opt_.max_sim_time_s) break;
+    if (faults_ && !hold_for_faults(stop)) {
+      ok = false;
+      break;
+    }
     const bool exchange = links_->exchange(k);
     if (exchange) {
       std::lock_guard<std::mutex> lock(mutex_);

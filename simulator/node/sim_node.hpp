@@ -9,16 +9,21 @@
 // vehicle.command_timeout at most (then the ESCs stop driving the motors,
 // sim::EscWatchdog). The round's rules (re-send, give up, all done) are
 // sim::LockstepRound's, what a lost vehicle does is sim::lose_vehicle's.
+// Injected faults and the launcher's evidence go through sim::FaultLink
+// (fault_link.hpp, sim_faults.cpp): at a fault's tick the clock holds, in
+// lockstep, until the launcher has acted.
 //
 // Topics (docs/topics.md), with their QoS preset (dds::Qos):
 //   writes continuum/sim/vehicle/<id>/sensors   kStream   (DEADLINE in real time), motors
 //          continuum/sim/vehicle/<id>/odometry  kStream   (DEADLINE in real time), setpoint
 //          continuum/sim/ground_truth           kLossless (state DEADLINE)
 //          continuum/sim/alive                  liveliness token (MANUAL_BY_TOPIC)
+//          continuum/sim/fault_notice           kLatched, with --fault or --launcher-evidence
 //   reads  continuum/agent/<id>/motor_command   kStream   (DEADLINE in real time), motors
 //          continuum/agent/<id>/setpoint        kStream   (DEADLINE in real time), setpoint
 //          continuum/agent/<id>/alive           each agent's token
 //          continuum/mission                    kLatched
+//          continuum/launch/evidence            kLatched, with --fault or --launcher-evidence
 #pragma once
 
 #include <atomic>
@@ -34,10 +39,12 @@
 #include "continuum/config.hpp"
 #include "continuum/dds/alive.hpp"
 #include "continuum/dds/dds.hpp"
+#include "continuum/fault_schedule.hpp"
 #include "continuum/peer_health.hpp"
 #include "continuum/sim/lockstep_round.hpp"
 #include "continuum/sim/world.hpp"
 #include "continuumPubSubTypes.h"
+#include "fault_link.hpp"
 
 namespace continuum::sim {
 
@@ -49,7 +56,11 @@ struct SimNodeOptions {
   /// Ground-truth readers (monitors, loggers) the first tick waits for: a
   /// volatile writer drops what it writes before a reader has matched.
   int truth_readers = 0;
-  std::string security_dir;  ///< this process's DDS Security identity; empty: none
+  std::string security_dir;   ///< this process's DDS Security identity; empty: none
+  std::vector<Fault> faults;  ///< --fault: injected at their simulated times
+  /// The launcher started every agent and reports their ends
+  /// (LockstepRound::trust_evidence).
+  bool launcher_evidence = false;
 };
 
 struct SimStats {
@@ -81,6 +92,13 @@ struct SimStats {
   /// Wall time from sending tick k's frames to the last answer of tick k (us),
   /// lockstep only, per exchange.
   std::vector<float> roundtrip_us;
+  struct FaultDue {
+    std::string spec;  ///< to_spec()
+    std::uint64_t tick;
+    double time_s;
+  };
+  std::vector<FaultDue> faults;       ///< the injected faults that fell due, in order
+  bool fault_hold_timed_out = false;  ///< the launcher never said it acted
 };
 
 class SimNode {
@@ -143,6 +161,12 @@ class SimNode {
   void on_command_deadline(std::size_t index);
   /// Newly lost vehicles: what lose_vehicle does (run thread: the world is not shared).
   void handle_lost_vehicles();  ///< under mutex_
+  /// At the top of tick k: announces and applies the faults due, then, in
+  /// lockstep, holds until the launcher has acted (sim_faults.cpp). False
+  /// when it never said so in time: the flight stops.
+  bool hold_for_faults(const std::atomic<bool>& stop);
+  void make_fault_link();
+  void on_agent_gone(int id);
   /// Says which vehicles the round has just taken for lost, and why.
   void say_lost(const std::vector<AgentsHealth::Lost>& lost) const;
 
@@ -163,8 +187,9 @@ class SimNode {
   bool mission_announced_ = false;            ///< run() thread
   std::atomic<double> world_time_s_{0.0};     ///< for messages from DDS threads
   SimStats stats_;
-  msg::GroundTruth truth_msg_;    // reused: GroundTruth is large-ish
-  std::unique_ptr<Links> links_;  ///< last: its readers call into everything above
+  msg::GroundTruth truth_msg_;         // reused: GroundTruth is large-ish
+  std::unique_ptr<Links> links_;       ///< its readers call into everything above
+  std::unique_ptr<FaultLink> faults_;  ///< last, likewise; null without faults and evidence
 };
 
 }  // namespace continuum::sim

@@ -6,7 +6,7 @@ namespace continuum::sim {
 
 LockstepRound::LockstepRound(std::size_t vehicles, TimeMode mode, const HealthLimits& limits,
                              double timeout_s)
-    : health_(vehicles, mode, limits), timeout_s_(timeout_s), done_(vehicles, false) {
+    : health_(vehicles, mode, limits), mode_(mode), timeout_s_(timeout_s), done_(vehicles, false) {
   if (!(timeout_s > 0.0))
     throw std::invalid_argument("lockstep round: the timeout must be a positive time");
 }
@@ -36,8 +36,21 @@ bool LockstepRound::answer(std::size_t i, std::uint64_t tick, bool flight_done, 
   return true;
 }
 
+bool LockstepRound::exited(std::size_t i, double now_s) {
+  if (!health_.exited(i)) return false;
+  exited_.push_back({i, AgentsHealth::Loss::kExited, now_s - sent_s_});
+  return true;
+}
+
+std::vector<AgentsHealth::Lost> LockstepRound::check(double now_s) {
+  std::vector<AgentsHealth::Lost> out = std::move(exited_);
+  exited_.clear();
+  for (const auto& l : health_.check(now_s)) out.push_back(l);
+  return out;
+}
+
 bool LockstepRound::token(std::size_t i, bool alive, double t_s) {
-  if (alive || health_.lost(i) || done_[i] || !started_) {
+  if (alive || health_.lost(i) || done_[i] || !started_ || wall_rules_off()) {
     health_.token_regained(i);
     return false;
   }
@@ -51,7 +64,12 @@ bool LockstepRound::deadline_counts(std::size_t i) const {
 
 LockstepRound::Decision LockstepRound::look(double now_s) {
   Decision d;
-  d.lost = health_.check(now_s);
+  if (wall_rules_off()) {
+    d.lost = std::move(exited_);
+    exited_.clear();
+  } else {
+    d.lost = check(now_s);
+  }
   if (answers_ >= live()) {
     d.step = Step::kAdvance;
     return d;

@@ -37,7 +37,8 @@ void MocapChannel::measure(const Vec3& true_position_m, const Quat& true_attitud
   const Vec3 dp = p_.position_noise_m * noise_rng_.vec3();
   const Vec3 dr = p_.attitude_noise_rad * noise_rng_.vec3();
   const double jitter = p_.jitter_s * noise_rng_.uniform();
-  if (loss_.lose(loss_rng_)) {
+  // The chain is stepped for a cut link too, so a cut does not shift it.
+  if (loss_.lose(loss_rng_) || cut_) {
     ++lost_;
     return;
   }

@@ -88,6 +88,8 @@ void World::set_command(int id, const MotorCommand& cmd) {
 
 void World::stop_motors(int id) { vehicle(id).truth.motors_stopped = true; }
 
+void World::cut_mocap(int id) { vehicle(id).mocap.cut(); }
+
 const SensorFrame& World::sensors(int id) const { return vehicle(id).frame; }
 const VehicleTruth& World::truth(int id) const { return vehicle(id).truth; }
 

@@ -10,5 +10,7 @@ continuum_test(test_generated_configs SOURCES test_generated_configs.cpp LIBS co
 continuum_test(test_theorem1_3d SOURCES test_theorem1_3d.cpp LIBS continuum_core LABELS unit)
 continuum_test(test_designer SOURCES test_designer.cpp LIBS continuum_core LABELS unit)
 continuum_test(test_peer_health SOURCES test_peer_health.cpp LIBS continuum_core LABELS unit)
+continuum_test(test_fault_schedule SOURCES test_fault_schedule.cpp LIBS continuum_core LABELS unit)
+continuum_test(test_lost_clearance SOURCES test_lost_clearance.cpp LIBS continuum_core LABELS unit)
 continuum_test(test_handshakes SOURCES test_handshakes.cpp LIBS continuum_core LABELS unit)
 continuum_test(test_stamp_clock SOURCES test_stamp_clock.cpp LIBS continuum_core LABELS unit)

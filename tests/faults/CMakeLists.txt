@@ -32,3 +32,11 @@ foreach(t continuum-launch continuum-sim continuum-agent continuum-monitor)
     add_dependencies(test_team_faults ${t})
   endif()
 endforeach()
+# Faults injected in simulated time (continuum-launch --fault), lockstep.
+continuum_test(test_injected_faults SOURCES test_injected_faults.cpp ../e2e/run.cpp
+  LIBS nlohmann_json::nlohmann_json LABELS e2e SERIAL)
+foreach(t continuum-launch continuum-sim continuum-agent continuum-monitor)
+  if(TARGET ${t})
+    add_dependencies(test_injected_faults ${t})
+  endif()
+endforeach()

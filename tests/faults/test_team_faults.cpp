@@ -73,12 +73,10 @@ TEST(TeamFaults, AgentKilledItsVehicleFallsANeighbourFallsBackOthersLand) {
   const int status = l.finish(300.0);
   const double reaction = seconds(*lost - killed_at);
   std::printf("agent 5 SIGKILL -> simulator stops its motors after %.3f s (wall)\n", reaction);
-  // Its liveliness token's lease (0.5 s) and, in lockstep, three more with
-  // the token lost (confirm_loss_s: a stall is over by then), checked on
-  // every wake-up of the simulator's tick wait (at least every 0.1 s); 8
-  // leases of silence would be 4 s.
+  // The launcher reaps its child and tells the simulator, which takes the
+  // vehicle for lost at once; no lease is waited for in lockstep.
   EXPECT_LT(reaction, 3.0);
-  EXPECT_NE(l.err().find("continuum-sim: agent 5 lost its liveliness"), std::string::npos)
+  EXPECT_NE(l.err().find("continuum-sim: agent 5 ended (the launcher saw it)"), std::string::npos)
       << l.err();
   EXPECT_EQ(status, 4) << l.err();
   EXPECT_NE(l.err().find("agent 5 killed by SIGKILL during the flight"), std::string::npos)

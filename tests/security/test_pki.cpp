@@ -59,7 +59,10 @@ TEST(Grants, SimMonitorAndOperator) {
   const auto sim = cdds::sim_grant(cfg), mon = cdds::monitor_grant(cfg),
              op = cdds::operator_grant(cfg);
   EXPECT_TRUE(mon.publish.empty());
-  EXPECT_EQ(op.publish, std::vector<std::string>{topics::mission()});
+  EXPECT_EQ(op.publish, (std::vector<std::string>{topics::launch_evidence(), topics::mission()}));
+  EXPECT_TRUE(has(op.subscribe, topics::fault_notice()));
+  EXPECT_TRUE(has(sim.publish, topics::fault_notice()));
+  EXPECT_TRUE(has(sim.subscribe, topics::launch_evidence()));
   EXPECT_TRUE(has(sim.publish, topics::ground_truth()));
   EXPECT_TRUE(has(sim.publish, topics::sim_alive()));
   EXPECT_FALSE(has(sim.publish, topics::mission()));

@@ -105,6 +105,64 @@ TEST(LockstepRound, AnAgentTakenForLostIsNotWaitedFor) {
   EXPECT_TRUE(r.lost(1));
 }
 
+TEST(LockstepRound, AnExitSeenByTheLauncherLosesTheVehicleAtOnce) {
+  LockstepRound r = flying(3, 10.0);
+  r.trust_evidence();
+  r.answer(0, 0, false, kT0 + 0.01);
+  r.answer(1, 0, false, kT0 + 0.01);
+  EXPECT_TRUE(r.exited(2, kT0 + 0.02));
+  EXPECT_FALSE(r.exited(2, kT0 + 0.03));                 // said once
+  const LockstepRound::Decision d = r.look(kT0 + 0.02);  // well within any lease
+  ASSERT_EQ(d.lost.size(), 1u);
+  EXPECT_EQ(d.lost[0].index, 2u);
+  EXPECT_EQ(d.lost[0].reason, AgentsHealth::Loss::kExited);
+  EXPECT_EQ(d.step, Step::kAdvance);
+  EXPECT_TRUE(r.lost(2));
+  EXPECT_TRUE(r.look(kT0 + 0.03).lost.empty());
+}
+
+TEST(LockstepRound, AnExitOfADoneVehicleDoesNotCount) {
+  LockstepRound r = flying(2);
+  r.answer(0, 0, true, kT0 + 0.01);
+  EXPECT_FALSE(r.exited(0, kT0 + 0.02));
+  EXPECT_FALSE(r.lost(0));
+}
+
+TEST(LockstepRound, WithTheLaunchersEvidenceNoWallClockRuleCutsALiveAgent) {
+  LockstepRound r = flying(2, 30.0);
+  r.trust_evidence();
+  const HealthLimits l = limits(TimeMode::kLockstep);
+  r.answer(0, 0, false, kT0 + 0.01);
+  // A loaded machine: agent 1's token lapses and it answers only after far
+  // more than the hung limit.
+  EXPECT_FALSE(r.token(1, false, kT0 + 0.1));
+  const LockstepRound::Decision d = r.look(kT0 + l.agent_hung_s + 1.0);
+  EXPECT_TRUE(d.lost.empty());
+  EXPECT_NE(d.step, Step::kAdvance);
+  EXPECT_FALSE(r.lost(1));
+  EXPECT_TRUE(r.answer(1, 0, false, kT0 + l.agent_hung_s + 2.0));
+  EXPECT_EQ(r.look(kT0 + l.agent_hung_s + 2.0).step, Step::kAdvance);
+}
+
+TEST(LockstepRound, WithTheLaunchersEvidenceAHungAgentStillEndsTheRound) {
+  LockstepRound r = flying(2, 6.0);
+  r.trust_evidence();
+  r.answer(0, 0, false, kT0 + 0.01);
+  const LockstepRound::Decision d = r.look(kT0 + 6.01);
+  EXPECT_EQ(d.step, Step::kGiveUp);
+  EXPECT_EQ(d.unresponsive, std::vector<std::size_t>{1});
+}
+
+TEST(LockstepRound, InRealTimeTheLeasesStayBesideTheEvidence) {
+  LockstepRound r = flying(2, 2.0, TimeMode::kRealtime);
+  r.trust_evidence();
+  r.answer(0, 0, false, kT0 + 0.5);
+  EXPECT_TRUE(r.token(1, false, kT0 + 0.1));
+  const auto lost = r.check(kT0 + 0.6);
+  ASSERT_EQ(lost.size(), 1u);
+  EXPECT_EQ(lost[0].reason, AgentsHealth::Loss::kLiveliness);
+}
+
 TEST(LockstepRound, ALostVehiclesAnswerDoesNotCount) {
   LockstepRound r = flying(2, 10.0);
   r.answer(0, 0, false, kT0 + 0.01);

@@ -57,6 +57,27 @@ TEST(Mocap, RateIsSixtyHertzAndLatencyFortyMilliseconds) {
   EXPECT_EQ(w.sensors(1).mocap_lost_total, 0u);
 }
 
+TEST(Mocap, ACutLinkDeliversOnlyWhatWasAlreadyOnItsWay) {
+  SimulationParams p;
+  World w(p, {{1, Vec3(0.0, 0.0, 0.0)}, {2, Vec3(1.0, 0.0, 0.0)}});
+  while (w.time_s() < 1.0 - 1e-9) w.step();
+  w.cut_mocap(1);
+  const double cut_s = w.time_s();
+  std::size_t after_cut = 0, other = 0;
+  while (w.time_s() < 2.0 - 1e-9) {
+    w.step();
+    for (const MocapSample& m : w.sensors(1).mocap) {
+      EXPECT_LE(m.stamp_s, cut_s + 1e-9);  // measured before the cut
+      ++after_cut;
+    }
+    other += w.sensors(2).mocap.size();
+  }
+  EXPECT_LE(after_cut, 3u);  // the 40 ms of latency: two or three samples
+  EXPECT_EQ(w.sensors(1).mocap_lost_total, 60u);
+  EXPECT_EQ(other, 60u);  // the other vehicle's link is untouched
+  EXPECT_EQ(w.sensors(2).mocap_lost_total, 0u);
+}
+
 TEST(Mocap, StampIsTheTrueMeasurementTimeOfAMovingVehicle) {
   SimulationParams p;
   p.vehicle.drag_N_s_m = Vec3::Zero();

@@ -14,6 +14,7 @@ target_compile_definitions(continuum_launchlib PRIVATE
 # The launcher's DDS side: its checks before anything starts, the mission
 # sender and the run of a team.
 add_library(continuum_launchnode preflight.cpp mission_sender.cpp team_run.cpp team_flight.cpp
+                                 fault_injector.cpp
                                  launch_team.cpp)
 target_link_libraries(continuum_launchnode PUBLIC continuum_launchlib continuum_dds
                       PRIVATE continuum_pkilib continuum_recordlib)

@@ -105,6 +105,13 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
                  "s the launcher's participant waits for the team's readers of the MissionCommand "
                  "before it writes anyway or, secured, is renewed (default 10)")
       ->check(CLI::NonNegativeNumber);
+  std::vector<std::string> fault_specs;
+  app.add_option("--fault", fault_specs,
+                 "inject a fault KIND@T[:AGENT] when the simulator's clock passes T (s): kill, "
+                 "stop (SIGSTOP), mocap-loss, link-cut (its states dropped), sim-kill (no AGENT); "
+                 "repeatable. In lockstep it lands at the same tick in every run "
+                 "(docs/reliability.md)")
+      ->allow_extra_args(false);
   app.add_flag("--mission-only", o.mission_only,
                "start nothing: send the MissionCommand once the team's readers matched and stay "
                "until SIGINT/SIGTERM (the compose file's mission service)");
@@ -148,6 +155,19 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
     exit_code = kExitBadInput;
     return std::nullopt;
   }
+  try {
+    for (const auto& f : fault_specs) o.faults.push_back(parse_fault(f));
+  } catch (const FaultSpecError& e) {
+    std::cerr << "continuum-launch: " << e.what() << "\n";
+    exit_code = kExitBadInput;
+    return std::nullopt;
+  }
+  if (!o.faults.empty() && (o.mission_only || !o.emit_compose.empty())) {
+    std::cerr << "continuum-launch: --fault needs the launcher to run the team; it takes no "
+                 "--mission-only or --emit-compose\n";
+    exit_code = kExitBadInput;
+    return std::nullopt;
+  }
   for (const auto& s : o.sets) {
     if (s.find('=') == std::string::npos) {
       std::cerr << "continuum-launch: --set " << s << ": expected key.path=value\n";
@@ -156,6 +176,12 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
     }
   }
   return o;
+}
+
+std::string check_fault_options(const Options& opt, const TeamConfig& cfg) {
+  std::vector<int> ids;
+  for (const auto& a : cfg.agents) ids.push_back(a.id);
+  return check_faults(opt.faults, ids);
 }
 
 double default_start_at_s(const TeamConfig& cfg, double takeoff_at_s) {
@@ -361,6 +387,18 @@ std::string identity_of(const std::string& process_name) {
   return {};
 }
 
+namespace {
+
+// Every digit, so that the child reads back the very time given.
+std::string exact(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
 std::string matched_file(const RunFiles& files, int id) {
   return (fs::path(files.matched_dir) / ("agent" + std::to_string(id) + ".matched")).string();
 }
@@ -401,6 +439,10 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
   sim.argv.insert(sim.argv.end(),
                   {"--max-sim-time", std::to_string(flight_sim_time_limit_s(opt, cfg))});
   if (opt.time_mode == TimeMode::kRealtime) sim.argv.push_back("--realtime");
+  // The launcher reports every end of a process it started (waitpid), so in
+  // lockstep the simulator needs no wall-clock lease to know one is gone.
+  sim.argv.push_back("--launcher-evidence");
+  for (const Fault& f : opt.faults) sim.argv.insert(sim.argv.end(), {"--fault", to_spec(f)});
   out.push_back(std::move(sim));
 
   for (const auto& a : cfg.agents) {
@@ -411,6 +453,9 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
     // would stall it too): each flies on what it has and the link's DEADLINE
     // says when that is too old.
     if (opt.time_mode == TimeMode::kRealtime) agent.argv.push_back("--realtime");
+    for (const Fault& f : opt.faults)
+      if (f.kind == FaultKind::kLinkCut && f.agent == a.id)
+        agent.argv.insert(agent.argv.end(), {"--link-cut-at", exact(f.at_s)});
     // Matched with the simulator too: a vehicle the simulator cannot reach would
     // hold a lockstep team at its first tick (and a secured pair that never
     // authenticates is found here, docs/security.md).

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "continuum/config.hpp"
+#include "continuum/fault_schedule.hpp"
 #include "process.hpp"
 #include "startup.hpp"
 
@@ -62,12 +63,18 @@ struct Options {
   /// --mission-match-wait S: how long one participant of the launcher waits
   /// for the team's readers of the MissionCommand (MissionWaitOptions::match_wait_s).
   double mission_match_wait_s = kMissionMatchWait_s;
+  /// --fault KIND@T[:AGENT] (repeatable): faults injected at simulated times,
+  /// acted on when the simulator's clock passes them (docs/reliability.md).
+  std::vector<Fault> faults;
 };
 
 /// Parses argv with CLI11. Returns nullopt and sets `exit_code` when the program
 /// should stop at once: 0 after --help, kExitBadInput on a bad command line
 /// (the message is printed to stderr).
 std::optional<Options> parse_options(int argc, const char* const* argv, int& exit_code);
+
+/// Checks opt.faults against the team (check_faults): empty, or why not.
+std::string check_fault_options(const Options& opt, const TeamConfig& cfg);
 
 /// Margin after the climb for every vehicle to come within control.hold_tolerance
 /// of its hold point before the plan starts (the plan starts at rest, so a later
@@ -195,7 +202,9 @@ std::string matched_file(const RunFiles& files, int id);
 
 /// Command lines of the team, in spawn order: sim, agents (config order),
 /// monitor. Every one gets --config, the --sets and --domain, and the DDS
-/// profile in its environment; each agent its --matched-file. `monitor_live` hands the monitor the
+/// profile in its environment; each agent its --matched-file. The simulator
+/// gets --launcher-evidence and every --fault; an agent with a link-cut
+/// fault its --link-cut-at. `monitor_live` hands the monitor the
 /// terminal. With dep.discovery_exe the discovery server comes first (name "discovery") and every
 /// team process gets ROS_DISCOVERY_SERVER; with opt.netns every command is wrapped in `ip netns
 /// exec PREFIX-<role>`.

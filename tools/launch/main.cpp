@@ -46,6 +46,10 @@ int main(int argc, char** argv) {
     return cl::kExitBadInput;
   }
 
+  if (const std::string bad = cl::check_fault_options(*opt, cfg); !bad.empty()) {
+    std::cerr << "continuum-launch: " << bad << "\n";
+    return cl::kExitBadInput;
+  }
   const cl::LaunchEnd end = cl::launch_team(*opt, std::move(cfg), *signals);
   if (!end.refusal.empty()) std::cerr << "continuum-launch: " << end.refusal << "\n";
   if (end.result && opt->json) std::cout << cl::result_json(*end.result).dump(2) << std::endl;

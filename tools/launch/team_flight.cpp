@@ -9,6 +9,7 @@
 #include <iostream>
 #include <optional>
 
+#include "continuum/fault_schedule.hpp"
 #include "continuum/peer_health.hpp"
 #include "team_run.hpp"
 
@@ -69,6 +70,63 @@ bool Launcher::landed(Run& r, Clock::time_point since) {
   return true;
 }
 
+int Launcher::agent_id(const Run& r, const Child* c) const {
+  // r.agents is in config order (team_commands), also after a restart.
+  for (std::size_t i = 0; i < r.agents.size() && i < cfg_.agents.size(); ++i)
+    if (r.agents[i] == c) return cfg_.agents[i].id;
+  return 0;
+}
+
+void Launcher::act_on_faults(Run& r, Team::Events& ev) {
+  for (const FaultInjector::Due& d : r.injector->take_due()) {
+    ++r.faults_handled;
+    const Fault& f = d.fault;
+    Child* agent = nullptr;
+    for (std::size_t i = 0; i < r.agents.size() && i < cfg_.agents.size(); ++i)
+      if (cfg_.agents[i].id == f.agent) agent = r.agents[i];
+    const std::string what = std::string("fault ") + to_string(f.kind) +
+                             (f.agent ? " of agent " + std::to_string(f.agent) : "") +
+                             " at t = " + fmt_s(d.time_s) + " s (tick " + std::to_string(d.tick) +
+                             ", simulated)";
+    switch (f.kind) {
+      case FaultKind::kKill:
+        say(what + ": SIGKILL");
+        if (agent && agent->running()) {
+          agent->signal(SIGKILL);
+          // Reaped before the simulator hears of it: the vehicle is lost at
+          // this very tick. SIGKILL cannot be refused; the bound is for a
+          // process stuck in the kernel.
+          const auto until = Clock::now() + std::chrono::seconds(5);
+          while (agent->running() && Clock::now() < until) {
+            Team::Events more = team_.step(std::chrono::milliseconds(10), &signals_);
+            ev.exited.insert(ev.exited.end(), more.exited.begin(), more.exited.end());
+            ev.signals.insert(ev.signals.end(), more.signals.begin(), more.signals.end());
+          }
+        }
+        if (agent && !agent->running()) r.injector->exited(f.agent);
+        break;
+      case FaultKind::kStop:
+        say(what + ": SIGSTOP");
+        if (agent && agent->running() && agent->signal(SIGSTOP)) {
+          r.stopped_agents.push_back(agent);
+          r.injector->stopped(f.agent);
+        }
+        break;
+      case FaultKind::kSimKill:
+        say(what + ": SIGKILL to the simulator");
+        if (!r.sim.empty()) r.sim.front()->signal(SIGKILL);
+        continue;  // nobody is left to hear that it was done
+      case FaultKind::kMocapLoss:
+        say(what + ": the simulator drops its mocap from now on");
+        break;
+      case FaultKind::kLinkCut:
+        say(what + ": the agent writes no more states");
+        break;
+    }
+    r.injector->acted(d.seq);
+  }
+}
+
 // The flight, until the monitor exits, a process fails, the timeout or a signal.
 void Launcher::supervise(Run& r) {
   // The flight: it ends when the monitor exits; the sim ending first is a failure.
@@ -84,10 +142,15 @@ void Launcher::supervise(Run& r) {
         say("timed out after " + fmt_s(opt_.timeout_s) + " s (wall clock); tearing the team down");
         break;
       }
-      // Landing after a Ctrl-C: look at the team's modes five times a second.
-      const Clock::duration tick = landing_since ? Clock::duration(std::chrono::milliseconds(200))
-                                                 : Clock::duration(std::chrono::seconds(1));
+      // Landing after a Ctrl-C: look at the team's modes five times a second;
+      // a fault still to come is looked for every 5 ms (in lockstep the
+      // simulator holds its clock until it is acted on).
+      const Clock::duration tick = r.injector && r.faults_handled < opt_.faults.size()
+                                       ? Clock::duration(std::chrono::milliseconds(5))
+                                   : landing_since ? Clock::duration(std::chrono::milliseconds(200))
+                                                   : Clock::duration(std::chrono::seconds(1));
       auto ev = team_.step(std::min<Clock::duration>(r.deadline - now, tick), &signals_);
+      if (r.injector) act_on_faults(r, ev);
       if (std::any_of(ev.signals.begin(), ev.signals.end(), is_interrupt)) {
         r.outcome = Outcome::kInterrupted;
         // Real time: vehicles in the air must come down before anything
@@ -115,6 +178,8 @@ void Launcher::supervise(Run& r) {
         // and the monitor judges what happens. Anything else ending is.
         if (std::find(r.agents.begin(), r.agents.end(), c) != r.agents.end()) {
           r.dead_agents.push_back(c);
+          // Certain evidence: the simulator takes the vehicle for lost at once.
+          if (r.injector) r.injector->exited(agent_id(r, c));
           say(c->name() + " " + c->status().describe() + "; the rest of the team flies on");
         } else if (!culprit) {
           culprit = c;
@@ -157,6 +222,7 @@ int Launcher::tear_down(Run& r, const std::string& bin_dir) {
   // a proxy being removed) when many remote participants leave at once, and
   // this one has nothing left to do.
   auto leave_dds = [&r] {
+    r.injector.reset();
     r.state_readers.clear();
     r.sender.reset();
   };
@@ -170,6 +236,8 @@ int Launcher::tear_down(Run& r, const std::string& bin_dir) {
     stop(r.monitor, SIGTERM);  // a monitor still running writes the summary so far
     leave_dds();
     stop(r.sim, SIGTERM);
+    // A stopped agent acts on no signal but SIGKILL until it runs again.
+    team_.signal(r.stopped_agents, SIGCONT);
     stop(r.agents, SIGTERM);
     // Last, so nobody loses discovery while stopping; SIGTERM would kill it
     // without its own shutdown (exit 143), SIGINT ends it with 0.

@@ -242,6 +242,7 @@ void Launcher::send_mission(Run& r, int domain) {
     // The state readers go on the participant the send ends with.
     auto pump = [&] { return pump_before_flight(r, std::chrono::milliseconds(10)); };
     auto readers = [&] {
+      r.injector = std::make_unique<FaultInjector>(r.sender->participant());
       if (opt_.time_mode != TimeMode::kRealtime) return;
       for (const auto& a : cfg_.agents)
         r.state_readers.push_back(std::make_unique<StateReader>(

@@ -7,8 +7,11 @@
 // spawns, pumps, signals and logs.
 //
 // Reads: continuum/state/<id> (AgentState, lossless) of every agent, real
-// time only, to wait for the team to land after a Ctrl-C.
-// Writes: continuum/mission (MissionCommand, latched) through MissionSender.
+// time only, to wait for the team to land after a Ctrl-C;
+// continuum/sim/fault_notice (FaultInjector).
+// Writes: continuum/mission (MissionCommand, latched) through MissionSender;
+// continuum/launch/evidence (FaultInjector): the faults it acted on and the
+// agents it saw end.
 #pragma once
 
 #include <map>
@@ -18,6 +21,7 @@
 #include <vector>
 
 #include "continuum/config.hpp"
+#include "fault_injector.hpp"
 #include "launcher.hpp"
 #include "mission_sender.hpp"
 #include "process.hpp"
@@ -70,6 +74,10 @@ class Launcher {
     std::vector<std::unique_ptr<StateReader>> state_readers;
     msg::MissionCommand cmd;
     std::vector<Child*> dead_agents;
+    /// On the sender's participant, from just before the mission goes out.
+    std::unique_ptr<FaultInjector> injector;
+    std::size_t faults_handled = 0;      ///< of opt_.faults, announced and acted on
+    std::vector<Child*> stopped_agents;  ///< SIGSTOPped by a stop fault
     std::string pki;                     ///< secured: the team's PKI (the launcher is its operator)
     std::vector<SpawnOptions> commands;  ///< what spawn() started, in order
   };
@@ -85,6 +93,11 @@ class Launcher {
   /// Restarts agent `id` (0: the monitor) with the command it was started with.
   void restart(Run& r, int id);
   void supervise(Run& r);
+  /// Acts on the faults the simulator announced (kill and reap, stop,
+  /// sim-kill) and says so to it; children reaped meanwhile go into ev.
+  void act_on_faults(Run& r, Team::Events& ev);
+  /// Agent id of one of r.agents; 0 for any other child.
+  int agent_id(const Run& r, const Child* c) const;
   /// After the first Ctrl-C in real time: true once the team is down or
   /// landing_timeout_s() has passed since `since` (said either way).
   bool landed(Run& r, Clock::time_point since);

@@ -117,7 +117,7 @@ class SimulatorHealth {
 /// In lockstep the silence counts from the current tick's frames.
 class AgentsHealth {
  public:
-  enum class Loss { kLiveliness, kHung };
+  enum class Loss { kLiveliness, kHung, kExited };
   struct Lost {
     std::size_t index;
     Loss reason;
@@ -137,6 +137,10 @@ class AgentsHealth {
   void done(std::size_t i) { v_[i].done = true; }
   /// Marks and returns the vehicles lost at now_s.
   std::vector<Lost> check(double now_s);
+  /// Certain evidence that vehicle i's agent is gone (its launcher saw the
+  /// process end, or stopped it): lost at once. Returns whether that is news
+  /// (not for a vehicle already lost, nor for one whose flight is over).
+  bool exited(std::size_t i);
 
   bool lost(std::size_t i) const { return v_[i].lost; }
   /// Whether vehicle i's latest answer is for `tick`.

@@ -29,12 +29,14 @@ inline const char* const kOperatorIdentity = "operator";
 /// (in either follower mode, so that `--set team.follower_mode=...` needs no
 /// new PKI), the simulator's alive token and the mission.
 Grant agent_grant(const TeamConfig& cfg, int id);
-/// The simulator publishes every vehicle's sensors, the ground truth and its
-/// alive token; it subscribes to motor commands, the agents' alive tokens and the mission.
+/// The simulator publishes every vehicle's sensors, the ground truth, its
+/// alive token and its fault notices; it subscribes to motor commands, the
+/// agents' alive tokens, the mission and the launcher's evidence.
 Grant sim_grant(const TeamConfig& cfg);
 /// The monitor only subscribes: states, alive tokens, ground truth, mission.
 Grant monitor_grant(const TeamConfig& cfg);
-/// The operator publishes the mission and reads the states (to land the team on Ctrl-C).
+/// The operator publishes the mission and the launcher's evidence, and reads
+/// the states (to land the team on Ctrl-C) and the simulator's fault notices.
 Grant operator_grant(const TeamConfig& cfg);
 /// Every identity of the team: the agents in config order, sim, monitor, operator.
 std::vector<Grant> team_grants(const TeamConfig& cfg);

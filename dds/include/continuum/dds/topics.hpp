@@ -26,5 +26,9 @@ inline std::string alive(int id) { return "continuum/agent/" + std::to_string(id
 inline std::string sim_alive() { return "continuum/sim/alive"; }
 inline std::string ground_truth() { return "continuum/sim/ground_truth"; }
 inline std::string mission() { return "continuum/mission"; }
+/// Injected faults (continuum-launch --fault): the simulator's notices and
+/// the launcher's evidence of what it did and saw.
+inline std::string fault_notice() { return "continuum/sim/fault_notice"; }
+inline std::string launch_evidence() { return "continuum/launch/evidence"; }
 
 }  // namespace continuum::dds::topics

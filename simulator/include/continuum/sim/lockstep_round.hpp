@@ -9,7 +9,12 @@
 // a live vehicle whose answer is not in when its tick ends is late and flies on
 // its last answer. The flight is done when every vehicle is done, or lost and
 // down. When an agent is taken for lost is AgentsHealth's rule
-// (peer_health.hpp), which the round feeds.
+// (peer_health.hpp), which the round feeds, and certain evidence: the
+// launcher that started the agent saw its process end (or stopped it). In
+// lockstep with that evidence no wall-clock rule cuts a vehicle: a loaded
+// machine only slows the round, a dead agent is lost at the tick the round
+// waits for, and one that hangs without dying holds the round until it gives
+// up.
 //
 // Times are seconds on the caller's wall clock (steady), one clock per
 // instance. Not thread-safe: the node calls it under one mutex.
@@ -46,6 +51,14 @@ class LockstepRound {
   /// Throws std::invalid_argument otherwise.
   LockstepRound(std::size_t vehicles, TimeMode mode, const HealthLimits& limits, double timeout_s);
 
+  /// The launcher that started every agent reports their ends (exited()): in
+  /// lockstep the lease and hung rules are off from now on.
+  void trust_evidence() { evidence_ = true; }
+  /// Certain evidence that vehicle i's agent is gone: lost at once (the next
+  /// look() or check() says so). Returns whether it counts: not for a vehicle
+  /// already lost or done.
+  bool exited(std::size_t i, double now_s);
+
   /// The flight starts at t_s: every vehicle counts as having answered then.
   void start(double t_s);
   /// A new round for exchange tick `tick`: no answers yet.
@@ -60,6 +73,7 @@ class LockstepRound {
   /// t_s. Returns whether a loss counts: only while flying, for a vehicle
   /// neither lost nor done (before the first tick a lost token is a process
   /// that has not started properly).
+  /// In lockstep with the launcher's evidence no loss counts.
   bool token(std::size_t i, bool alive, double t_s);
   /// Whether a missed DEADLINE of vehicle i's answers counts: only while
   /// flying (before the first tick and after the flight the stream rightly
@@ -69,7 +83,7 @@ class LockstepRound {
   /// Lockstep: what to do at now_s, after the frames went out or a wake-up.
   Decision look(double now_s);
   /// Real time: marks and returns the vehicles taken for lost at now_s.
-  std::vector<AgentsHealth::Lost> check(double now_s) { return health_.check(now_s); }
+  std::vector<AgentsHealth::Lost> check(double now_s);
   /// The live vehicles without an answer for this round (at the end of a
   /// real-time tick: the late ones).
   std::vector<std::size_t> missing() const;
@@ -86,8 +100,10 @@ class LockstepRound {
 
  private:
   std::size_t live() const;
+  bool wall_rules_off() const { return evidence_ && mode_ == TimeMode::kLockstep; }
 
   AgentsHealth health_;
+  TimeMode mode_;
   double timeout_s_;
   std::vector<bool> done_;
   std::uint64_t tick_ = 0;
@@ -96,6 +112,8 @@ class LockstepRound {
   double quiet_since_s_ = 0.0;  ///< the frames went out, were re-sent, or an answer came
   bool started_ = false;
   bool over_ = false;
+  bool evidence_ = false;
+  std::vector<AgentsHealth::Lost> exited_;  ///< lost by evidence, not yet said
 };
 
 }  // namespace continuum::sim

@@ -41,6 +41,10 @@ class MocapChannel {
   /// Appends, in delivery order, every queued sample due at `now_s`.
   void deliver(double now_s, std::vector<MocapSample>& out);
 
+  /// The link goes down for good (an injected fault): every sample measured
+  /// from now on is lost; those already on their way still arrive.
+  void cut() { cut_ = true; }
+
   std::uint64_t measured_total() const { return measured_; }
   std::uint64_t lost_total() const { return lost_; }
   std::uint64_t delivered_total() const { return delivered_; }
@@ -59,6 +63,7 @@ class MocapChannel {
   std::uint64_t lost_ = 0;
   std::uint64_t delivered_ = 0;
   std::vector<Pending> queue_;  ///< sorted by delivery time
+  bool cut_ = false;
 };
 
 }  // namespace continuum::sim

@@ -66,6 +66,8 @@ class World {
   void set_command(int id, const MotorCommand& cmd);
   /// Its agent died: the motors spin down (for good) and the vehicle falls.
   void stop_motors(int id);
+  /// Vehicle id's mocap link goes down for good (MocapChannel::cut).
+  void cut_mocap(int id);
   /// Advances one control period, then computes the sensors of the new tick.
   void step();
 
