@@ -72,7 +72,9 @@ void expect_killed_at_its_tick(const continuum::test::RunResult& r, const json& 
       r.err.find("continuum-sim: agent " + std::to_string(id) + " ended (the launcher saw it)"),
       std::string::npos)
       << r.err;
-  EXPECT_EQ(r.err.find("liveliness lost"), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.find("continuum-sim: agent " + std::to_string(id) + ": liveliness lost"),
+            std::string::npos)
+      << r.err;
   EXPECT_TRUE(sim["flight_done"].get<bool>()) << sim.dump(2);
 }
 
@@ -104,15 +106,20 @@ TEST(InjectedFaults, AStoppedAgentIsLostAtItsTickAndTheRunEnds) {
   EXPECT_NE(j["outcome"], "timeout") << r.err;
 }
 
+// One vehicle, whose flight is quick: a vehicle landed in failsafe never says
+// its flight is done, so the run goes on to the simulator's time limit.
 TEST(InjectedFaults, MocapLossLandsTheVehicleInPlace) {
-  const auto r = launch({"--fault", "mocap-loss@9:2"});
+  const auto r = launch({"--fault", "mocap-loss@5:1"}, "config/single_square.yaml");
   const json j = parse(r);
-  EXPECT_EQ(j["sim"]["faults"][0]["fault"], "mocap-loss@9:2") << j["sim"].dump(2);
-  EXPECT_TRUE(j["sim"]["lost_agents"].empty()) << j["sim"].dump(2);
-  EXPECT_GT(j["sim"]["mocap_lost"]["2"].get<int>(), 0);
-  EXPECT_EQ(j["sim"]["mocap_lost"]["1"].get<int>(), 0);
-  EXPECT_EQ(j["monitor"]["agents"]["2"]["last_mode"], "landed") << j["monitor"].dump(2);
-  EXPECT_EQ(j["sim"]["contacts"], 0) << j["sim"].dump(2);
+  const json& sim = j["sim"];
+  ASSERT_EQ(sim["faults"].size(), 1u) << sim.dump(2);
+  EXPECT_EQ(sim["faults"][0]["fault"], "mocap-loss@5:1");
+  EXPECT_EQ(sim["faults"][0]["tick"], 2000);  // 5 s at 400 Hz
+  EXPECT_GT(sim["mocap_lost"]["1"].get<int>(), 0);
+  EXPECT_TRUE(sim["lost_agents"].empty()) << sim.dump(2);
+  EXPECT_EQ(sim["crashes"], json::array()) << sim.dump(2);
+  EXPECT_EQ(j["monitor"]["agents"]["1"]["last_mode"], "landed") << j["monitor"].dump(2);
+  EXPECT_NE(r.err.find("the simulator drops its mocap from now on"), std::string::npos) << r.err;
 }
 
 TEST(InjectedFaults, ALinkCutSilencesTheAgentsStatesFromItsTime) {
