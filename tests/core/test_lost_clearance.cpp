@@ -7,6 +7,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 
 namespace continuum {
 namespace {
@@ -89,6 +90,11 @@ TEST(LostClearance, KilledMidContractionThePlanTakesATeammateThroughIt) {
     EXPECT_GT(c.closest_at_s, kStart_s + 3.75);  // during the square's first side
     // Holding where the team is keeps the theorem's distances.
     EXPECT_GE(c.hold_clearance_m, 0.788 * 2 * 0.8638 - 0.05);
+    std::printf(
+        "%s: agent 5 lost at plan time 3.42 s: clearance %.4f m (agent %d at plan time %.4f s), "
+        "required %.4f m, holding %.4f m\n",
+        to_string(iface), c.clearance_m, c.closest_agent, c.closest_at_s - kStart_s, c.required_m,
+        c.hold_clearance_m);
   }
 }
 
