@@ -280,3 +280,23 @@ TEST(UsageJson, PerKindSumsTheContextSwitchesOfEveryProcess) {
   EXPECT_EQ(j["sim"]["voluntary_switches"], 9);
   EXPECT_EQ(j["sim"]["involuntary_switches"], 0);
 }
+
+TEST(LostClearanceJson, JudgesTheSimulatorsLossesInTheOrderTheyFell) {
+  const auto cfg =
+      continuum::load_team_config(std::string(CONTINUUM_SOURCE_DIR) + "/config/five_agent.yaml");
+  EXPECT_TRUE(cl::lost_clearance_json(cfg, nlohmann::json(), 7.125).empty());
+  EXPECT_TRUE(
+      cl::lost_clearance_json(cfg, {{"lost_agents", nlohmann::json::object()}}, 7.125).empty());
+  const nlohmann::json sim = {{"lost_agents", {{"5", 10.42}, {"1", 20.0}}}};
+  const nlohmann::json j = cl::lost_clearance_json(cfg, sim, 7.0);
+  ASSERT_EQ(j.size(), 2u);
+  EXPECT_EQ(j[0]["agent"], 5);  // first lost first
+  EXPECT_FALSE(j[0]["clear"].get<bool>());
+  EXPECT_EQ(j[0]["closest_agent"], 4);
+  EXPECT_NEAR(j[0]["required_m"].get<double>(), 1.36, 1e-12);
+  EXPECT_EQ(j[1]["agent"], 1);
+  EXPECT_TRUE(j[1].contains("clear"));
+  const nlohmann::json bad = cl::lost_clearance_json(cfg, {{"lost_agents", {{"9", 8.0}}}}, 7.0);
+  ASSERT_EQ(bad.size(), 1u);
+  EXPECT_TRUE(bad[0].contains("error"));
+}

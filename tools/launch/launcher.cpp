@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "continuum/dds/grants.hpp"
+#include "continuum/lost_clearance.hpp"
 #include "continuum/team.hpp"
 
 namespace continuum::launch {
@@ -677,6 +678,38 @@ int exit_status(const RunEnd& e) {
   return code;
 }
 
+nlohmann::json lost_clearance_json(const TeamConfig& cfg, const nlohmann::json& sim,
+                                   double mission_start_s) {
+  nlohmann::json out = nlohmann::json::array();
+  if (!sim.is_object() || !sim.contains("lost_agents") || !sim["lost_agents"].is_object())
+    return out;
+  std::vector<std::pair<double, int>> losses;
+  for (const auto& [id, t] : sim["lost_agents"].items())
+    if (t.is_number()) losses.emplace_back(t.get<double>(), std::stoi(id));
+  std::sort(losses.begin(), losses.end());
+  std::vector<int> ids;
+  std::vector<double> times;
+  for (const auto& [t, id] : losses) {
+    ids.push_back(id);
+    times.push_back(t);
+    try {
+      const LostClearance c = lost_clearance(cfg, ids, times, mission_start_s);
+      out.push_back(
+          {{"agent", id},
+           {"lost_at_s", t},
+           {"clear", c.clear},
+           {"clearance_m", c.closest_agent ? nlohmann::json(c.clearance_m) : nullptr},
+           {"required_m", c.required_m},
+           {"closest_agent", c.closest_agent},
+           {"closest_at_s", c.closest_at_s},
+           {"hold_clearance_m", c.closest_agent ? nlohmann::json(c.hold_clearance_m) : nullptr}});
+    } catch (const std::exception& e) {
+      out.push_back({{"agent", id}, {"lost_at_s", t}, {"error", e.what()}});
+    }
+  }
+  return out;
+}
+
 nlohmann::json read_json_file(const std::string& path, std::string* error) {
   std::ifstream in(path);
   if (!in) {
@@ -744,6 +777,7 @@ nlohmann::json result_json(const RunResult& r) {
   j["outcome"] = r.outcome;
   j["exit_status"] = r.exit_status;
   j["startup"] = r.startup;
+  j["lost_clearance"] = r.lost_clearance;
   j["mission"] = {{"takeoff_time_s", r.takeoff_time_s},
                   {"mission_start_time_s", r.mission_start_time_s},
                   {"config_fingerprint", r.config_fingerprint}};

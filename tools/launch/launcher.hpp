@@ -247,6 +247,15 @@ struct RunEnd {
 /// outcome is kExitFailure.
 int exit_status(const RunEnd& e);
 
+/// The lost-vehicle clearance rule (lost_clearance.hpp) applied to the
+/// simulator's losses (its stats' lost_agents: id -> simulated time), in the
+/// order they fell, the plan starting at mission_start_s: one object per loss
+/// (agent, lost_at_s, clear, clearance_m, required_m, closest_agent,
+/// closest_at_s, hold_clearance_m); an empty array without losses or stats.
+/// What the rule says of the run; the team does not act on it yet.
+nlohmann::json lost_clearance_json(const TeamConfig& cfg, const nlohmann::json& sim,
+                                   double mission_start_s);
+
 /// The whole JSON object in `path`, or null (with the reason in *error).
 nlohmann::json read_json_file(const std::string& path, std::string* error);
 
@@ -263,6 +272,7 @@ struct RunResult {
   nlohmann::json sim;      ///< null when the sim wrote no stats
   nlohmann::json monitor;  ///< null when the monitor wrote no summary
   nlohmann::json startup;  ///< StartupProgress::json(); null if the team was never waited for
+  nlohmann::json lost_clearance = nlohmann::json::array();     ///< lost_clearance_json()
   std::vector<std::pair<std::string, std::string>> processes;  ///< name -> how it ended
   std::vector<std::pair<std::string, Usage>> usage;            ///< name -> what it used
 };

@@ -248,6 +248,7 @@ int Launcher::tear_down(Run& r, const std::string& bin_dir) {
   r.result.sim = read_json_file(r.files.sim_stats, &err);
   if (r.result.sim.is_null() && !r.sim.empty()) say("no simulator stats: " + err);
   r.result.monitor = read_json_file(r.files.monitor_json, &err);
+  r.result.lost_clearance = lost_clearance_json(cfg_, r.result.sim, r.result.mission_start_time_s);
   if (r.result.monitor.is_null() && !r.monitor.empty()) say("no monitor summary: " + err);
 
   RunEnd end;
