@@ -23,6 +23,7 @@
 #include <thread>
 
 #include "continuum/dds/grants.hpp"
+#include "continuum/lost_clearance.hpp"
 #include "continuum/team.hpp"
 
 namespace continuum::launch {
@@ -116,6 +117,13 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
                  "s the launcher's participant waits for the team's readers of the MissionCommand "
                  "before it writes anyway or, secured, is renewed (default 10)")
       ->check(CLI::NonNegativeNumber);
+  std::vector<std::string> fault_specs;
+  app.add_option("--fault", fault_specs,
+                 "inject a fault KIND@T[:AGENT] when the simulator's clock passes T (s): kill, "
+                 "stop (SIGSTOP), mocap-loss, link-cut (its states dropped), sim-kill (no AGENT); "
+                 "repeatable. In lockstep it lands at the same tick in every run "
+                 "(docs/reliability.md)")
+      ->allow_extra_args(false);
   app.add_flag("--mission-only", o.mission_only,
                "start nothing: send the MissionCommand once the team's readers matched and stay "
                "until SIGINT/SIGTERM (the compose file's mission service)");
@@ -175,6 +183,19 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
     exit_code = kExitBadInput;
     return std::nullopt;
   }
+  try {
+    for (const auto& f : fault_specs) o.faults.push_back(parse_fault(f));
+  } catch (const FaultSpecError& e) {
+    std::cerr << "continuum-launch: " << e.what() << "\n";
+    exit_code = kExitBadInput;
+    return std::nullopt;
+  }
+  if (!o.faults.empty() && (o.mission_only || !o.emit_compose.empty())) {
+    std::cerr << "continuum-launch: --fault needs the launcher to run the team; it takes no "
+                 "--mission-only or --emit-compose\n";
+    exit_code = kExitBadInput;
+    return std::nullopt;
+  }
   for (const auto& s : o.sets) {
     if (s.find('=') == std::string::npos) {
       std::cerr << "continuum-launch: --set " << s << ": expected key.path=value\n";
@@ -183,6 +204,12 @@ std::optional<Options> parse_options(int argc, const char* const* argv, int& exi
     }
   }
   return o;
+}
+
+std::string check_fault_options(const Options& opt, const TeamConfig& cfg) {
+  std::vector<int> ids;
+  for (const auto& a : cfg.agents) ids.push_back(a.id);
+  return check_faults(opt.faults, ids);
 }
 
 double default_start_at_s(const TeamConfig& cfg, double takeoff_at_s) {
@@ -398,6 +425,18 @@ std::string identity_of(const std::string& process_name) {
   return {};
 }
 
+namespace {
+
+// Every digit, so that the child reads back the very time given.
+std::string exact(double v) {
+  std::ostringstream os;
+  os.precision(17);
+  os << v;
+  return os.str();
+}
+
+}  // namespace
+
 std::string matched_file(const RunFiles& files, int id) {
   return (fs::path(files.matched_dir) / ("agent" + std::to_string(id) + ".matched")).string();
 }
@@ -438,6 +477,10 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
   sim.argv.insert(sim.argv.end(),
                   {"--max-sim-time", std::to_string(flight_sim_time_limit_s(opt, cfg))});
   if (opt.time_mode == TimeMode::kRealtime) sim.argv.push_back("--realtime");
+  // The launcher reports every end of a process it started (waitpid), so in
+  // lockstep the simulator needs no wall-clock lease to know one is gone.
+  sim.argv.push_back("--launcher-evidence");
+  for (const Fault& f : opt.faults) sim.argv.insert(sim.argv.end(), {"--fault", to_spec(f)});
   out.push_back(std::move(sim));
 
   for (const auto& a : cfg.agents) {
@@ -448,6 +491,9 @@ std::vector<SpawnOptions> team_commands(const Options& opt, const TeamConfig& cf
     // would stall it too): each flies on what it has and the link's DEADLINE
     // says when that is too old.
     if (opt.time_mode == TimeMode::kRealtime) agent.argv.push_back("--realtime");
+    for (const Fault& f : opt.faults)
+      if (f.kind == FaultKind::kLinkCut && f.agent == a.id)
+        agent.argv.insert(agent.argv.end(), {"--link-cut-at", exact(f.at_s)});
     // Matched with the simulator too: a vehicle the simulator cannot reach would
     // hold a lockstep team at its first tick (and a secured pair that never
     // authenticates is found here, docs/security.md).
@@ -675,6 +721,38 @@ int exit_status(const RunEnd& e) {
   return code;
 }
 
+nlohmann::json lost_clearance_json(const TeamConfig& cfg, const nlohmann::json& sim,
+                                   double mission_start_s) {
+  nlohmann::json out = nlohmann::json::array();
+  if (!sim.is_object() || !sim.contains("lost_agents") || !sim["lost_agents"].is_object())
+    return out;
+  std::vector<std::pair<double, int>> losses;
+  for (const auto& [id, t] : sim["lost_agents"].items())
+    if (t.is_number()) losses.emplace_back(t.get<double>(), std::stoi(id));
+  std::sort(losses.begin(), losses.end());
+  std::vector<int> ids;
+  std::vector<double> times;
+  for (const auto& [t, id] : losses) {
+    ids.push_back(id);
+    times.push_back(t);
+    try {
+      const LostClearance c = lost_clearance(cfg, ids, times, mission_start_s);
+      out.push_back(
+          {{"agent", id},
+           {"lost_at_s", t},
+           {"clear", c.clear},
+           {"clearance_m", c.closest_agent ? nlohmann::json(c.clearance_m) : nullptr},
+           {"required_m", c.required_m},
+           {"closest_agent", c.closest_agent},
+           {"closest_at_s", c.closest_at_s},
+           {"hold_clearance_m", c.closest_agent ? nlohmann::json(c.hold_clearance_m) : nullptr}});
+    } catch (const std::exception& e) {
+      out.push_back({{"agent", id}, {"lost_at_s", t}, {"error", e.what()}});
+    }
+  }
+  return out;
+}
+
 nlohmann::json read_json_file(const std::string& path, std::string* error) {
   std::ifstream in(path);
   if (!in) {
@@ -743,6 +821,7 @@ nlohmann::json result_json(const RunResult& r) {
   j["exit_status"] = r.exit_status;
   j["startup"] = r.startup;
   if (!r.discovery.is_null()) j["discovery"] = r.discovery;
+  j["lost_clearance"] = r.lost_clearance;
   j["mission"] = {{"takeoff_time_s", r.takeoff_time_s},
                   {"mission_start_time_s", r.mission_start_time_s},
                   {"config_fingerprint", r.config_fingerprint}};

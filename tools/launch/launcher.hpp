@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "continuum/config.hpp"
+#include "continuum/fault_schedule.hpp"
 #include "discovery.hpp"
 #include "process.hpp"
 #include "startup.hpp"
@@ -69,12 +70,18 @@ struct Options {
   /// --mission-match-wait S: how long one participant of the launcher waits
   /// for the team's readers of the MissionCommand (MissionWaitOptions::match_wait_s).
   double mission_match_wait_s = kMissionMatchWait_s;
+  /// --fault KIND@T[:AGENT] (repeatable): faults injected at simulated times,
+  /// acted on when the simulator's clock passes them (docs/reliability.md).
+  std::vector<Fault> faults;
 };
 
 /// Parses argv with CLI11. Returns nullopt and sets `exit_code` when the program
 /// should stop at once: 0 after --help, kExitBadInput on a bad command line
 /// (the message is printed to stderr).
 std::optional<Options> parse_options(int argc, const char* const* argv, int& exit_code);
+
+/// Checks opt.faults against the team (check_faults): empty, or why not.
+std::string check_fault_options(const Options& opt, const TeamConfig& cfg);
 
 /// Margin after the climb for every vehicle to come within control.hold_tolerance
 /// of its hold point before the plan starts (the plan starts at rest, so a later
@@ -207,7 +214,9 @@ std::string matched_file(const RunFiles& files, int id);
 
 /// Command lines of the team, in spawn order: sim, agents (config order),
 /// monitor. Every one gets --config, the --sets and --domain, and the DDS
-/// profile in its environment; each agent its --matched-file. `monitor_live` hands the monitor the
+/// profile in its environment; each agent its --matched-file. The simulator
+/// gets --launcher-evidence and every --fault; an agent with a link-cut
+/// fault its --link-cut-at. `monitor_live` hands the monitor the
 /// terminal. With dep.discovery_exe the discovery server comes first (name "discovery") and every
 /// team process gets ROS_DISCOVERY_SERVER; with opt.netns every command is wrapped in `ip netns
 /// exec PREFIX-<role>`.
@@ -250,6 +259,15 @@ struct RunEnd {
 /// outcome is kExitFailure.
 int exit_status(const RunEnd& e);
 
+/// The lost-vehicle clearance rule (lost_clearance.hpp) applied to the
+/// simulator's losses (its stats' lost_agents: id -> simulated time), in the
+/// order they fell, the plan starting at mission_start_s: one object per loss
+/// (agent, lost_at_s, clear, clearance_m, required_m, closest_agent,
+/// closest_at_s, hold_clearance_m); an empty array without losses or stats.
+/// What the rule says of the run; the team does not act on it yet.
+nlohmann::json lost_clearance_json(const TeamConfig& cfg, const nlohmann::json& sim,
+                                   double mission_start_s);
+
 /// The whole JSON object in `path`, or null (with the reason in *error).
 nlohmann::json read_json_file(const std::string& path, std::string* error);
 
@@ -267,6 +285,7 @@ struct RunResult {
   nlohmann::json monitor;    ///< null when the monitor wrote no summary
   nlohmann::json startup;    ///< StartupProgress::json(); null if the team was never waited for
   nlohmann::json discovery;  ///< DiscoveryChoice::json(); null when not set
+  nlohmann::json lost_clearance = nlohmann::json::array();     ///< lost_clearance_json()
   std::vector<std::pair<std::string, std::string>> processes;  ///< name -> how it ended
   std::vector<std::pair<std::string, Usage>> usage;            ///< name -> what it used
 };
