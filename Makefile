@@ -69,7 +69,7 @@ install-python: build
 # (the containers load the whole machine). The image built from source (ctest
 # -L image-from-source) takes longer than the suite's budget: run by hand.
 test: build
-	cd $(BUILD) && ctest --output-on-failure --timeout 600 -LE 'docker|image-from-source'
+	cd $(BUILD) && ctest --output-on-failure --timeout 600 -LE 'docker|image-from-source|scale-netns'
 	$(call install_missing,$(DOCKER_DEB_PACKAGES))
 	cd $(BUILD) && ctest --output-on-failure --timeout 900 -L docker
 

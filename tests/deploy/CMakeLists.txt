@@ -28,9 +28,11 @@ foreach(t continuum-launch continuum-sim continuum-agent continuum-monitor)
     add_dependencies(test_deploy_discovery ${t})
   endif()
 endforeach()
-# Issue 26: 100 agents on four namespace "hosts" with no discovery flag (root only).
+# 100 agents on four namespace "hosts" with no discovery flag (root only).
+# Label scale-netns, outside `make test` (about 3 min of the suite's 25):
+# `ctest -L scale-netns` runs it.
 continuum_test(test_deploy_scale_netns SOURCES test_scale_netns.cpp netns.cpp ../e2e/run.cpp
-  LIBS continuum_launchlib nlohmann_json::nlohmann_json LABELS scale SERIAL)
+  LIBS continuum_launchlib nlohmann_json::nlohmann_json LABELS scale-netns SERIAL)
 foreach(t continuum-launch continuum-sim continuum-agent continuum-monitor continuum-netns
           continuum-team)
   if(TARGET ${t})
