@@ -29,8 +29,8 @@ foreach(t continuum-launch continuum-sim continuum-agent continuum-monitor)
   endif()
 endforeach()
 # 100 agents on four namespace "hosts" with no discovery flag (root only).
-# Label scale-netns, outside `make test` (about 3 min of the suite's 25):
-# `ctest -L scale-netns` runs it.
+# Label scale-netns, outside `make test`, which keeps to the suite's time
+# budget: `ctest -L scale-netns` runs it (docs/deploy.md).
 continuum_test(test_deploy_scale_netns SOURCES test_scale_netns.cpp netns.cpp ../e2e/run.cpp
   LIBS continuum_launchlib nlohmann_json::nlohmann_json LABELS scale-netns SERIAL)
 foreach(t continuum-launch continuum-sim continuum-agent continuum-monitor continuum-netns
